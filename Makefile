@@ -1,0 +1,161 @@
+# lightable - texture pipeline tool for game characters.
+#
+#   make              build build/lightable (release)
+#   make deps         install missing Debian packages (as root) or print the command
+#   make demo         bake the bundled samples into build/demo/
+#   make test         unit + end-to-end tests under ASan/UBSan (build/asan/)
+#   make bench        benchmarks; tables into docs/benchmarks.md
+#   make install PREFIX=/usr/local
+#
+# Layout of objects follows meshoptimizer: one build folder per config,
+# separate C and C++ flags, -MMD -MP dependency files.
+
+# == USER SETTINGS ==========================================================
+config  ?= release
+PREFIX  ?= /usr/local
+CC      ?= cc
+CXX     ?= c++
+CWARN    = -Wall -Wextra -Werror -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
+           -Wno-unused-parameter
+CXXWARN  = -Wall -Wextra -Werror -Wno-unused-parameter
+# == END OF USER SETTINGS ===================================================
+
+VERSION := 0.1.0
+INIH_VERSION := $(shell pkg-config --modversion inih 2>/dev/null)
+
+ifeq ($(config),sanitize)
+BUILD    = build/asan
+OPT      = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+LDSAN    = -fsanitize=address,undefined
+else
+BUILD    = build
+OPT      = -O2 -g
+LDSAN    =
+endif
+
+# Debian packages the tool builds against, and what tests and benches add.
+DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
+             libopenmesh-dev libembree-dev libinih-dev libcjson-dev
+DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools
+DEPS_BENCH = $(DEPS_TEST) blender time
+
+PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson 2>/dev/null)
+PKG_LIBS   := $(shell pkg-config --libs OpenImageIO OpenColorIO inih libcjson 2>/dev/null)
+
+CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' -D_POSIX_C_SOURCE=200809L
+CFLAGS   = -std=c11 $(OPT) -fopenmp $(CWARN) $(PKG_CFLAGS)
+CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
+LDLIBS   = $(PKG_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
+
+TOOL_C   := $(sort $(wildcard tool/*/*.c))
+TOOL_CXX := $(sort $(wildcard tool/io/*.cpp))
+MAIN_OBJ := $(BUILD)/obj/tool/cli/main.o
+LIB_OBJS := $(filter-out $(MAIN_OBJ),$(patsubst %.c,$(BUILD)/obj/%.o,$(TOOL_C)) \
+            $(patsubst %.cpp,$(BUILD)/obj/%.o,$(TOOL_CXX)))
+
+UNIT_SRC  := $(sort $(wildcard tests/unit/test_*.c))
+UNIT_BINS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
+BENCH_SRC := $(sort $(wildcard tests/bench/*.c))
+BENCH_BINS:= $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+SAMPLE_GEN:= $(BUILD)/samples/make_samples
+
+ifndef V
+QUIET_CC  = @echo '   ' CC  $@;
+QUIET_CXX = @echo '   ' CXX $@;
+QUIET_LD  = @echo '   ' LD  $@;
+endif
+
+all: $(BUILD)/lightable
+
+$(BUILD)/lightable: $(MAIN_OBJ) $(LIB_OBJS)
+	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+$(BUILD)/obj/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(QUIET_CC)$(CC) $(CPPFLAGS) $(CFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(dir $@)
+	$(QUIET_CXX)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+$(SAMPLE_GEN): $(BUILD)/obj/samples/make_samples.o $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+# -- packages ---------------------------------------------------------------
+# Installs what is missing with apt-get when run as root; otherwise prints
+# the exact command.  PKGS picks the set (build, test, bench).
+define install_missing
+	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
+		grep -q 'install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+		if [ "$$(id -u)" = 0 ]; then \
+			echo "installing:" $$missing; \
+			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+		else \
+			echo "missing Debian packages; run as root:"; \
+			echo "  apt-get update && apt-get install -y" $$missing; exit 1; \
+		fi; \
+	fi
+endef
+
+deps:
+	$(call install_missing,$(DEPS_BUILD))
+deps-test:
+	$(call install_missing,$(DEPS_TEST))
+deps-bench:
+	$(call install_missing,$(DEPS_BENCH))
+
+# -- samples and demo -------------------------------------------------------
+samples: deps
+	@$(MAKE) --no-print-directory $(SAMPLE_GEN)
+	@$(SAMPLE_GEN) samples
+
+demo: deps
+	@$(MAKE) --no-print-directory all $(SAMPLE_GEN)
+	@sh samples/demo.sh $(BUILD)/lightable $(SAMPLE_GEN) build/demo
+
+# -- tests ------------------------------------------------------------------
+# The whole suite runs on the sanitizer build; tests/run.sh prints the
+# closing 'N passed, N failed' line and exits non-zero on any failure.
+test: deps-test
+	@$(MAKE) --no-print-directory config=sanitize test-bins
+	@$(MAKE) --no-print-directory all
+	@sh tests/run.sh build/asan
+
+test-bins: $(BUILD)/lightable $(UNIT_BINS) $(SAMPLE_GEN)
+
+# -- benchmarks -------------------------------------------------------------
+bench: deps-bench
+	@$(MAKE) --no-print-directory all $(BENCH_BINS) $(SAMPLE_GEN)
+	@sh tests/bench/run.sh $(BUILD) docs/benchmarks.md
+
+# -- install ----------------------------------------------------------------
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lightable
+	install -m 755 $(BUILD)/lightable $(DESTDIR)$(PREFIX)/bin/lightable
+	cp -R rules presets $(DESTDIR)$(PREFIX)/share/lightable/
+
+# Every header must stand alone as C11; the adapter headers also as C++17.
+check-headers:
+	@for h in tool/*/*.h; do \
+		echo "#include \"$$h\"" | $(CC) $(CPPFLAGS) -std=c11 $(CWARN) -fsyntax-only -xc - || exit 1; \
+	done; \
+	for h in tool/io/*.h tool/core/error.h tool/core/image.h tool/core/mesh.h; do \
+		echo "#include \"$$h\"" | $(CXX) $(CPPFLAGS) -std=c++17 $(CXXWARN) -fsyntax-only -xc++ - || exit 1; \
+	done; echo "headers ok"
+
+clean:
+	rm -rf build
+
+-include $(shell find build -name '*.d' 2>/dev/null)
+.PHONY: all deps deps-test deps-bench samples demo test test-bins bench install check-headers clean
+.SECONDARY:

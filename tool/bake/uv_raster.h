@@ -1,0 +1,59 @@
+/*
+ * uv_raster.h - conservative rasterization of a mesh's UV triangles into a
+ * texel grid, the first stage of every texel-space pass.
+ *
+ * Texel (x, y) has centre u = (x + 0.5) / W, v = 1 - (y + 0.5) / H (row 0 on
+ * top, v = 1).  A texel is covered by a triangle when the triangle touches
+ * its square; when the centre lies outside the triangle the sample point is
+ * the nearest point inside it, so edges and slivers are covered and every
+ * sample lies on the surface.  Each texel belongs to one triangle: the one
+ * containing the centre, else the one whose nearest point is closest (ties
+ * to the lower triangle index), so shared edges have no gaps and no double
+ * coverage.  A texel claimed by two triangles whose UV areas really overlap
+ * is counted as overlap.
+ */
+#ifndef LT_UV_RASTER_H
+#define LT_UV_RASTER_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "core/error.h"
+#include "core/mesh.h"
+
+#define UV_NO_TRI UINT32_MAX
+
+struct uv_raster_options {
+	int width, height;
+	int supersample;		/* 1, 2 or 4: NxN sample positions per texel */
+	const uint8_t *tri_selected;	/* ntris flags; NULL = all triangles */
+};
+
+struct uv_sample {
+	uint32_t tri;		/* triangle index, or UV_NO_TRI */
+	float b1, b2;		/* barycentrics of corners 1 and 2 (corner 0 = 1 - b1 - b2) */
+};
+
+struct uv_raster_stats {
+	size_t covered_texels;
+	size_t overlap_texels;		/* texel centres inside two or more selected triangles */
+	size_t overlap_tri_pairs;	/* distinct (material a, material b) overlaps are in overlap_materials */
+	size_t outside_tris;		/* triangles with any UV outside [0, 1] */
+	size_t degenerate_uv_tris;	/* zero UV area: skipped */
+	size_t degenerate_world_tris;	/* zero world area: skipped */
+	int overlap_between_materials;	/* 1 when overlapping triangles have different materials */
+};
+
+struct uv_raster {
+	int width, height, supersample;
+	struct uv_sample *samples;	/* width * height * supersample^2, texel-major */
+	struct uv_raster_stats stats;
+};
+
+int uv_raster_build(const struct mesh *m, const struct uv_raster_options *opt,
+		    struct uv_raster *r, struct error *err);
+void uv_raster_release(struct uv_raster *r);
+
+/* Coverage mask (1 = some sample of the texel is on a triangle), w * h bytes. */
+int uv_raster_coverage(const struct uv_raster *r, uint8_t *mask);
+
+#endif

@@ -1,0 +1,101 @@
+/*
+ * report.h - what a check run produces, independent of how it is shown.
+ *
+ * The check stage fills a struct check_run; the report writers in tool/cli
+ * (text, json, junit, html) only read it.  A file the tool could not check
+ * (unreadable, malformed, refused by a limit) carries tool_error and is
+ * still listed, so the other files are checked and reported.
+ */
+#ifndef LT_CHECK_REPORT_H
+#define LT_CHECK_REPORT_H
+
+#include <stddef.h>
+#include "core/image.h"
+
+enum severity {
+	SEV_OFF = 0,	/* check disabled by the rules */
+	SEV_INFO,
+	SEV_WARNING,	/* printed, does not block a commit */
+	SEV_ERROR	/* blocks the commit: exit 1 */
+};
+const char *severity_name(enum severity s);
+
+struct finding {
+	char check[48];		/* "darkness", "histogram.p1", "baked_ao", ... */
+	enum severity severity;
+	double value;		/* the measured number */
+	double threshold;	/* the rule's limit it was compared with */
+	char message[512];	/* "12.4% of texels below linear 0.0126 (limit 5%)" */
+	int has_region;		/* where in the image: pixel bounding box */
+	int x0, y0, x1, y1;
+};
+
+#define HISTOGRAM_BINS 64
+/* Histogram of linear luminance on a log2 axis from 2^-12 to 2^0. */
+#define HISTOGRAM_LOG2_MIN (-12.0)
+#define HISTOGRAM_LOG2_MAX (0.0)
+
+struct check_measurements {
+	int has_percentiles;
+	double p1, p5, p50, p95, p99;	/* linear luminance over the texels that matter */
+	double dynamic_range;		/* p99 / p1 */
+	int has_dark;
+	double dark_fraction, dark_level;
+	int has_baked_ao;		/* 0: "not measured" (no AO and no mesh) */
+	double baked_ao_k, baked_ao_k_low, baked_ao_k_high;	/* slope and its 95% interval */
+	double baked_ao_r;		/* correlation of log diffuse and log AO */
+	char baked_ao_source[32];	/* "asset ao map", "--ao", "quick bake" */
+	int has_effective_resolution;
+	double effective_resolution;	/* fraction of nominal resolution carrying detail, 0..1 */
+	int has_normal_detail;
+	double normal_detail_strength;	/* RMS slope of the normal map's high band */
+	double coverage;		/* fraction of texels that matter (alpha or UV) */
+	double histogram[HISTOGRAM_BINS];	/* fractions, sum 1 */
+	int has_histogram;
+};
+
+struct check_file {
+	char path[4096];		/* as the user named it (or the staged path) */
+	char role[32];			/* "diffuse", "normal", "ao", ... or "" */
+	char asset[4096];		/* the .asset it came from, or "" */
+	char material[128];
+	int width, height, channels, bits;
+	char colorspace[64];		/* the colour space the check decoded it from */
+	struct check_measurements m;
+	struct finding *findings;
+	int nfindings, capfindings;
+	struct image thumbnail;		/* display-referred RGB, at most 256 px wide; may be empty */
+	struct image heatmap;		/* 1 channel 0..1, thumbnail size: where findings are; may be empty */
+	int tool_error;			/* exit status >= 2 when the file could not be checked */
+	char error[1024];
+};
+
+/* One row of the cast comparison (--cast): an asset's skin under the standard rig. */
+struct cast_row {
+	char asset[4096];
+	double mean_albedo, mean_ao;
+	double direct, ambient;		/* mean sun and shadow response */
+	double direct_ratio, ambient_ratio;	/* against the cast median */
+	char verdict[256];		/* "" or "ambient too low: AO 0.41 vs median 0.72" */
+	enum severity severity;
+};
+
+struct check_run {
+	struct check_file *files;
+	int nfiles, capfiles;
+	struct cast_row *cast;
+	int ncast;
+	char rules_source[4096];	/* rule file or directory in use */
+	char color_config[4096];	/* OCIO config in use */
+	int errors, warnings, tool_errors;
+};
+
+/* Appends a finding to f (grows the array); returns it, or NULL when out of memory. */
+struct finding *check_file_add_finding(struct check_file *f, const char *check,
+				       enum severity sev, double value, double threshold,
+				       const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+/* Appends a zeroed file entry; NULL when out of memory. */
+struct check_file *check_run_add_file(struct check_run *run, const char *path);
+void check_run_release(struct check_run *run);
+
+#endif

@@ -1,0 +1,101 @@
+/* cli.c - error printing, exit-status mapping and strict option parsing. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include "cli/cli.h"
+
+int cli_verbosity = 1;
+
+static void vreport(const char *kind, const char *fmt, va_list ap)
+{
+	fprintf(stderr, "lightable: %s: ", kind);
+	vfprintf(stderr, fmt, ap);
+	fputc('\n', stderr);
+}
+
+void cli_error(const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vreport("error", fmt, ap);
+	va_end(ap);
+}
+
+void cli_warning(const char *fmt, ...)
+{
+	va_list ap;
+
+	if (cli_verbosity < 1)
+		return;
+	va_start(ap, fmt);
+	vreport("warning", fmt, ap);
+	va_end(ap);
+}
+
+int cli_fail(const struct error *err, int exit_for_io)
+{
+	cli_error("%s", err->msg[0] ? err->msg : "unknown error");
+	switch (err->code) {
+	case ERR_INVALID:
+		return EXIT_USAGE;
+	case ERR_NOMEM:
+	case ERR_INTERNAL:
+		return EXIT_INTERNAL;
+	case ERR_IO:
+		return exit_for_io ? exit_for_io : EXIT_INPUT;
+	case ERR_OK:
+	case ERR_FORMAT:
+	case ERR_NOTFOUND:
+	case ERR_LIMIT:
+		break;
+	}
+	return EXIT_INPUT;
+}
+
+int cli_usage_error(const char *cmd, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vreport("error", fmt, ap);
+	va_end(ap);
+	fprintf(stderr, "see 'lightable help %s'\n", cmd);
+	return EXIT_USAGE;
+}
+
+int cli_parse_int(const char *s, long lo, long hi, long *out)
+{
+	char *end;
+	long v;
+
+	if (!s || !*s)
+		return -1;
+	errno = 0;
+	v = strtol(s, &end, 10);
+	if (errno || *end || v < lo || v > hi)
+		return -1;
+	*out = v;
+	return 0;
+}
+
+int cli_parse_double(const char *s, double lo, double hi, double *out)
+{
+	char *end;
+	double v;
+
+	if (!s || !*s)
+		return -1;
+	errno = 0;
+	v = strtod(s, &end);
+	if (errno || *end || !isfinite(v) || v < lo || v > hi)
+		return -1;
+	*out = v;
+	return 0;
+}
+
+void cli_print_usage(FILE *f, const struct command *c)
+{
+	fputs(c->usage, f);
+}

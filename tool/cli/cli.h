@@ -1,0 +1,53 @@
+/*
+ * cli.h - what the command front-ends share.  Only tool/cli prints or picks
+ * exit codes (curl's tool/lib split); everything below returns struct error.
+ *
+ * Exit status (docs/exit-codes.md):
+ *   0  ok (warnings allowed)
+ *   1  the assets broke rules (check found errors)
+ *   2  bad command line (unknown option, bad value)
+ *   3  an input file is missing, unreadable or malformed, or a limit refused it
+ *   4  an output could not be written
+ *   5  internal error (library failure, out of memory)
+ */
+#ifndef LT_CLI_H
+#define LT_CLI_H
+
+#include <stdio.h>
+#include "core/error.h"
+
+enum {
+	EXIT_OK = 0,
+	EXIT_FINDINGS = 1,
+	EXIT_USAGE = 2,
+	EXIT_INPUT = 3,
+	EXIT_OUTPUT = 4,
+	EXIT_INTERNAL = 5
+};
+
+struct command {
+	const char *name;
+	int (*fn)(int argc, char **argv);
+	const char *summary;
+	const char *usage;	/* full help text for 'help NAME' and -h */
+};
+
+/* Global verbosity: -q sets 0, default 1, -v sets 2. */
+extern int cli_verbosity;
+
+/* "lightable: error: <msg>" on stderr. */
+void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+void cli_warning(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Prints err and returns its exit status (3 for input errors, 5 internal, ...). */
+int cli_fail(const struct error *err, int exit_for_io);
+/* Usage error: prints the message and a hint, returns EXIT_USAGE. */
+int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Strict numeric option parsing: whole string, range-checked. */
+int cli_parse_int(const char *s, long lo, long hi, long *out);
+int cli_parse_double(const char *s, double lo, double hi, double *out);
+
+/* Prints the command's usage text to f. */
+void cli_print_usage(FILE *f, const struct command *c);
+
+#endif

@@ -1,0 +1,10 @@
+/* commands.h - the command table's entries (one cmd_<name>() per command). */
+#ifndef LT_COMMANDS_H
+#define LT_COMMANDS_H
+
+#include "cli/cli.h"
+
+int cmd_bake(int argc, char **argv);	/* nested: bake ao */
+extern const struct command cmd_bake_entry;
+
+#endif

@@ -1,0 +1,66 @@
+/*
+ * mesh.h - a triangle mesh as flat C arrays.
+ *
+ * Invariant: every face is a triangle.  Positions are shared (indexed by
+ * tri_verts) so the ray tracer and topology see welded geometry; UVs and
+ * normals are per corner (3 per triangle), so a UV seam or a hard edge is
+ * just two corners of one vertex that differ.  Corner c of triangle t is at
+ * index 3 * t + c.  All arrays are malloc'd by the loader and freed by
+ * mesh_release().
+ */
+#ifndef LT_MESH_H
+#define LT_MESH_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "error.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define MESH_NAME_MAX 128
+#define MESH_NO_MATERIAL (-1)
+
+struct mesh_material {
+	char name[MESH_NAME_MAX];	/* OBJ usemtl name */
+	char diffuse_map[1024];		/* MTL map_Kd, as written in the MTL; "" if none */
+	size_t ntris;			/* triangles that use it */
+};
+
+/* Facts about the connectivity, computed by the loader from half-edges. */
+struct mesh_topology {
+	size_t source_faces;		/* faces in the file, before triangulation */
+	size_t boundary_edges;		/* edges with one face: open borders */
+	size_t nonmanifold_edges;	/* edges with three or more faces */
+	size_t uv_seam_edges;		/* interior edges whose two sides' UVs differ */
+	size_t degenerate_faces;	/* zero-area triangles in world space (kept in tris) */
+	size_t skipped_faces;		/* faces the file had that could not be kept (reason in loader) */
+};
+
+struct mesh {
+	size_t nverts;
+	float *positions;	/* 3 * nverts */
+	size_t ntris;
+	uint32_t *tri_verts;	/* 3 * ntris, indices into positions */
+	float *corner_uvs;	/* 6 * ntris (u, v), or NULL when the mesh has no UVs */
+	float *corner_normals;	/* 9 * ntris unit normals, or NULL when the file has none */
+	int32_t *tri_material;	/* ntris material index, or MESH_NO_MATERIAL */
+	int nmaterials;
+	struct mesh_material *materials;
+	struct mesh_topology topo;
+};
+
+void mesh_release(struct mesh *m);	/* NULL-safe, idempotent */
+
+/* Axis-aligned bounds of the positions; 0 on an empty mesh. */
+void mesh_bounds(const struct mesh *m, float lo[3], float hi[3]);
+/* Length of the bounding-box diagonal. */
+double mesh_diagonal(const struct mesh *m);
+/* Index of the material with that name, or -1. */
+int mesh_find_material(const struct mesh *m, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
