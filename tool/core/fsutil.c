@@ -87,7 +87,7 @@ static int exists(const char *p)
  * build/lightable and build/asan/lightable sit one and two levels below
  * the repository; an installed binary sits in PREFIX/bin.
  */
-static int data_roots(char roots[4][PATH_MAX])
+static int data_roots(char roots[4][PATH_MAX + 32])
 {
 	char exe[PATH_MAX];
 	const char *env = getenv("LIGHTABLE_DATA");
@@ -96,16 +96,16 @@ static int data_roots(char roots[4][PATH_MAX])
 	char *slash;
 
 	if (env && *env)
-		snprintf(roots[count++], PATH_MAX, "%s", env);
+		snprintf(roots[count++], PATH_MAX + 32, "%s", env);
 	n = readlink("/proc/self/exe", exe, sizeof(exe) - 1);
 	if (n > 0) {
 		exe[n] = '\0';
 		slash = strrchr(exe, '/');
 		if (slash)
 			*slash = '\0';
-		snprintf(roots[count++], PATH_MAX, "%s/..", exe);
-		snprintf(roots[count++], PATH_MAX, "%s/../..", exe);
-		snprintf(roots[count++], PATH_MAX, "%s/../share/lightable", exe);
+		snprintf(roots[count++], PATH_MAX + 32, "%s/..", exe);
+		snprintf(roots[count++], PATH_MAX + 32, "%s/../..", exe);
+		snprintf(roots[count++], PATH_MAX + 32, "%s/../share/lightable", exe);
 	}
 	return count;
 }
@@ -113,7 +113,7 @@ static int data_roots(char roots[4][PATH_MAX])
 static int lookup(const char *sub, const char *relative, char *out, size_t outsize,
 		  struct error *err)
 {
-	char roots[4][PATH_MAX];
+	char roots[4][PATH_MAX + 32];
 	int i, n = data_roots(roots);
 
 	for (i = 0; i < n; i++) {

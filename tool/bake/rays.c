@@ -1,0 +1,200 @@
+/* rays.c - Embree device/scene lifetime, filters, streams, robust origins. */
+#include <float.h>
+#include <math.h>
+#include <pmmintrin.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <xmmintrin.h>
+#include "bake/rays.h"
+
+static void device_error_cb(void *user, enum RTCError code, const char *str)
+{
+	struct ray_scene *rs = user;
+
+	if (!rs->device_error[0])
+		snprintf(rs->device_error, sizeof(rs->device_error), "embree error %d: %s",
+			 (int)code, str ? str : "");
+}
+
+/*
+ * Embree's RTCRayN/RTCHitN accessors are C++ only; these read the same
+ * SOA layout rtcore_ray.h documents (ray: org xyz, tnear, dir xyz, time,
+ * tfar, mask, id, flags; hit: Ng xyz, u, v, primID, geomID, instID).
+ */
+static float ray_n_float(const struct RTCRayN *ray, unsigned n, unsigned i, unsigned field)
+{
+	return ((const float *)ray)[field * n + i];
+}
+
+static unsigned ray_n_id(const struct RTCRayN *ray, unsigned n, unsigned i)
+{
+	return ((const unsigned *)ray)[10 * n + i];
+}
+
+static unsigned hit_n_prim(const struct RTCHitN *hit, unsigned n, unsigned i)
+{
+	return ((const unsigned *)hit)[5 * n + i];
+}
+
+/*
+ * Rejects hits on the ray's own triangle, and back-face hits when asked.
+ * Called by Embree for each candidate hit; 'valid' lanes set to 0 are
+ * ignored and traversal goes on.
+ */
+static void filter_hits(const struct RTCFilterFunctionNArguments *args)
+{
+	const struct ray_scene *rs = args->geometryUserPtr;
+	unsigned i;
+
+	for (i = 0; i < args->N; i++) {
+		unsigned prim;
+		if (args->valid[i] != -1)
+			continue;
+		prim = hit_n_prim(args->hit, args->N, i);
+		if (ray_n_id(args->ray, args->N, i) == prim) {
+			args->valid[i] = 0;
+			continue;
+		}
+		if (rs->ignore_backfaces) {
+			const float *n = rs->tri_normals + 3 * (size_t)prim;
+			float d = ray_n_float(args->ray, args->N, i, 4) * n[0] +
+				  ray_n_float(args->ray, args->N, i, 5) * n[1] +
+				  ray_n_float(args->ray, args->N, i, 6) * n[2];
+			if (d > 0.0f)
+				args->valid[i] = 0;
+		}
+	}
+}
+
+int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
+		   const struct ray_scene_options *opt, struct error *err)
+{
+	char config[64];
+	RTCGeometry geom = NULL;
+	float *vb;
+	unsigned *ib;
+	size_t t;
+
+	memset(rs, 0, sizeof(*rs));
+	rs->mesh = m;
+	rs->ignore_backfaces = opt ? opt->ignore_backfaces : 0;
+	if (m->ntris > UINT32_MAX - 1 || m->nverts > UINT32_MAX)
+		return error_set(err, ERR_LIMIT, "mesh too large for the ray tracer");
+	rs->tri_normals = malloc(3 * m->ntris * sizeof(float));
+	if (!rs->tri_normals && m->ntris)
+		return error_set(err, ERR_NOMEM, "out of memory for triangle normals");
+	for (t = 0; t < m->ntris; t++) {
+		struct vec3 p0 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t]);
+		struct vec3 p1 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t + 1]);
+		struct vec3 p2 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t + 2]);
+		struct vec3 n = v3_normalize_or(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)), v3(0, 0, 1));
+		rs->tri_normals[3 * t] = n.x;
+		rs->tri_normals[3 * t + 1] = n.y;
+		rs->tri_normals[3 * t + 2] = n.z;
+	}
+	snprintf(config, sizeof(config), "threads=%d", opt && opt->threads > 0 ? opt->threads : 0);
+	rs->device = rtcNewDevice(config);
+	if (!rs->device) {
+		error_set(err, ERR_INTERNAL, "cannot create the Embree device (error %d)",
+			  (int)rtcGetDeviceError(NULL));
+		goto fail;
+	}
+	rtcSetDeviceErrorFunction(rs->device, device_error_cb, rs);
+	rs->scene = rtcNewScene(rs->device);
+	rtcSetSceneBuildQuality(rs->scene, RTC_BUILD_QUALITY_MEDIUM);	/* HIGH built 5x slower, traced no faster (AO-BAKING.md) */
+	geom = rtcNewGeometry(rs->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+	vb = geom ? rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+					    3 * sizeof(float), m->nverts) : NULL;
+	ib = geom ? rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+					    3 * sizeof(unsigned), m->ntris) : NULL;
+	if (!vb || !ib) {
+		error_set(err, ERR_NOMEM, "cannot allocate Embree buffers: %s",
+			  rs->device_error[0] ? rs->device_error : "out of memory");
+		goto fail;
+	}
+	memcpy(vb, m->positions, 3 * m->nverts * sizeof(float));
+	memcpy(ib, m->tri_verts, 3 * m->ntris * sizeof(unsigned));
+	rtcSetGeometryUserData(geom, rs);
+	rtcSetGeometryOccludedFilterFunction(geom, filter_hits);
+	rtcSetGeometryIntersectFilterFunction(geom, filter_hits);
+	rtcCommitGeometry(geom);
+	rtcAttachGeometry(rs->scene, geom);
+	rtcReleaseGeometry(geom);
+	rtcCommitScene(rs->scene);
+	if (rs->device_error[0]) {
+		error_set(err, ERR_INTERNAL, "cannot build the ray-tracing scene: %s", rs->device_error);
+		goto fail;
+	}
+	return 0;
+fail:
+	ray_scene_release(rs);
+	return -1;
+}
+
+void ray_scene_release(struct ray_scene *rs)
+{
+	if (!rs)
+		return;
+	if (rs->scene)
+		rtcReleaseScene(rs->scene);
+	if (rs->device)
+		rtcReleaseDevice(rs->device);
+	free(rs->tri_normals);
+	rs->scene = NULL;
+	rs->device = NULL;
+	rs->tri_normals = NULL;
+}
+
+void ray_thread_init(void)
+{
+	/* Embree's recommendation for every thread that traces. */
+	_MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+	_MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+void ray_occluded_stream(const struct ray_scene *rs, struct RTCRay *rays, unsigned n)
+{
+	struct RTCIntersectContext ctx;
+
+	rtcInitIntersectContext(&ctx);
+	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+	rtcOccluded1M(rs->scene, &ctx, rays, n, sizeof(struct RTCRay));
+}
+
+void ray_intersect_stream(const struct ray_scene *rs, struct RTCRayHit *rays, unsigned n)
+{
+	struct RTCIntersectContext ctx;
+
+	rtcInitIntersectContext(&ctx);
+	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+	rtcIntersect1M(rs->scene, &ctx, rays, n, sizeof(struct RTCRayHit));
+}
+
+struct vec3 ray_offset_origin(const double p[3], struct vec3 n, float magnitude)
+{
+	/*
+	 * Embree evaluates a hit relative to the origin in float, so its error
+	 * is a few ulps of the largest coordinate it sees ('magnitude': the
+	 * triangle's).  Wachter & Binder offset by a fixed 256 ulps because
+	 * their p comes from the ray equation; ours is computed in double from
+	 * the vertices, exactly on the plane, so we step just far enough that
+	 * the rounded origin stands at least MARGIN_ULPS off the plane.
+	 */
+	const double margin_ulps = 2.0;
+	double m = magnitude > FLT_MIN ? magnitude : FLT_MIN;
+	double ulp = (double)nextafterf((float)m, INFINITY) - (float)m;
+	struct vec3 o = v3(0, 0, 0);
+	int k;
+
+	for (k = 2; k <= 16; k *= 2) {
+		double off = k * ulp, d;
+		o.x = (float)(p[0] + off * n.x);
+		o.y = (float)(p[1] + off * n.y);
+		o.z = (float)(p[2] + off * n.z);
+		d = ((double)o.x - p[0]) * n.x + ((double)o.y - p[1]) * n.y + ((double)o.z - p[2]) * n.z;
+		if (d >= margin_ulps * ulp)
+			break;
+	}
+	return o;
+}

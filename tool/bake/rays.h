@@ -1,0 +1,61 @@
+/*
+ * rays.h - the Embree scene every ray-casting stage shares (bake now,
+ * render next), and robust ray origins.
+ *
+ * Embree 3 is used from C directly, in the order of its tutorials: device
+ * with an error callback, scene, geometry, commit; release in reverse.
+ * One triangle geometry holds the whole mesh (primID = mesh triangle).
+ * An occlusion/intersection filter skips the ray's own triangle (the ray's
+ * 'id' carries it; RAY_NO_ORIGIN for none) and, with backfaces ignored,
+ * passes through hits on back faces (judged by the mesh's own winding).
+ */
+#ifndef LT_RAYS_H
+#define LT_RAYS_H
+
+#include <embree3/rtcore.h>
+#include <stdint.h>
+#include "core/error.h"
+#include "core/mesh.h"
+#include "core/vec.h"
+
+#define RAY_NO_ORIGIN UINT32_MAX
+#define RAY_STREAM 64	/* rays per rtcOccluded1M call: Embree's stream sweet spot here */
+
+struct ray_scene_options {
+	int threads;		/* Embree build threads; 0 = all cores */
+	int ignore_backfaces;	/* hits on back faces pass through */
+};
+
+struct ray_scene {
+	RTCDevice device;
+	RTCScene scene;
+	const struct mesh *mesh;
+	float *tri_normals;	/* 3 * ntris unit geometric normals (mesh winding) */
+	int ignore_backfaces;
+	char device_error[256];
+};
+
+int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
+		   const struct ray_scene_options *opt, struct error *err);
+void ray_scene_release(struct ray_scene *rs);
+
+/*
+ * Rays in streams of up to RAY_STREAM: occluded rays come back with
+ * tfar = -inf (Embree's convention); intersect fills hit.geomID/primID/t.
+ * Call ray_thread_init() once in every thread that traces.
+ */
+void ray_thread_init(void);
+void ray_occluded_stream(const struct ray_scene *rs, struct RTCRay *rays, unsigned n);
+void ray_intersect_stream(const struct ray_scene *rs, struct RTCRayHit *rays, unsigned n);
+
+/*
+ * A ray origin off the surface at p on the side of n (unit), robust at any
+ * scale: the rounded origin stands at least 2 ulps of the triangle's largest
+ * coordinate magnitude ('magnitude') off the plane through p with normal n.
+ * Scale-aware in the manner of Wachter & Binder, "A Fast and Robust Method
+ * for Avoiding Self-Intersection", Ray Tracing Gems ch. 6, but tighter: p
+ * is computed in double, so 2-4 ulps suffice where they need 256.
+ */
+struct vec3 ray_offset_origin(const double p[3], struct vec3 n, float magnitude);
+
+#endif

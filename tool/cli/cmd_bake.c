@@ -1,0 +1,458 @@
+/*
+ * cmd_bake.c - 'lightable bake ao': a separate AO map baked in UV space.
+ *
+ * Nested subcommands follow git's builtin/bundle.c: 'bake' looks up its
+ * subcommand in a small table.  Everything that can be checked before the
+ * bake is (options, mesh, output path writable), so a bad run fails in
+ * milliseconds; outputs are written to temporary siblings and renamed only
+ * when every file of the run is complete.
+ */
+#include <getopt.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+#include "bake/ao.h"
+#include "cli/commands.h"
+#include "core/fsutil.h"
+#include "io/image_io.h"
+#include "io/mesh_io.h"
+
+#define BAKE_AO_DEFAULT_SAMPLES 256
+#define BAKE_AO_DEFAULT_RES 1024
+#define BAKE_AO_DEFAULT_MARGIN 16
+#define MAX_MATERIALS 64
+
+static const char bake_usage[] =
+	"usage: lightable bake ao MESH -o OUT [options]\n"
+	"\n"
+	"Bakes a separate ambient-occlusion map in the mesh's UV space (the talk's\n"
+	"Secret #4: keep AO out of the diffuse map, apply it to ambient light only).\n"
+	"OUT's extension picks the format: .exr (half, or --type float), .tif (16-bit\n"
+	"or float), .png (16-bit, or --type uint8 with dither).  Linear, one channel,\n"
+	"top row = v 1.\n"
+	"\n"
+	"  -o, --output FILE        the AO map to write (required)\n"
+	"      --res N              square map of N x N texels (default 1024)\n"
+	"      --size WxH           map of W x H texels\n"
+	"      --samples N          rays per texel (default 256; docs/bake.md)\n"
+	"      --distance D         max ray length in scene units; 0 = unlimited (default);\n"
+	"                           D% = percent of the bounding-box diagonal\n"
+	"      --falloff MODE       none (binary visibility within D, default), linear, smooth\n"
+	"      --backfaces MODE     count (back-face hits occlude, default) or ignore\n"
+	"      --supersample N      1, 2 or 4: NxN sample positions per texel (default 1)\n"
+	"      --margin PX|all      gutter fill in texels (default 16); all = until islands meet\n"
+	"      --material NAME      bake only this OBJ material's faces (repeatable); the\n"
+	"                           whole mesh still occludes\n"
+	"      --bent-normals FILE  also write the bent normal map (tangent space, 0..1)\n"
+	"      --type T             uint8, uint16, half or float (default by extension)\n"
+	"      --seed N             scramble seed (default 0); same seed, same pixels\n"
+	"      --threads N          worker threads, 0 = all cores (default 0)\n"
+	"  -q, --quiet              no summary line\n"
+	"  -v, --verbose            also print mesh and raster statistics\n"
+	"  -h, --help               this text\n";
+
+static const char bake_group_usage[] =
+	"usage: lightable bake ao MESH -o OUT [options]\n"
+	"\n"
+	"subcommands:\n"
+	"  ao       bake an ambient-occlusion map (lightable bake ao -h)\n";
+
+const struct command cmd_bake_entry = {
+	"bake", cmd_bake, "bake texture maps from a mesh (bake ao)", bake_usage
+};
+
+struct bake_args {
+	const char *mesh_path, *out_path, *bent_path;
+	const char *materials[MAX_MATERIALS];
+	int nmaterials;
+	double distance;
+	int distance_percent;
+	int help_shown;
+	enum pixel_type type;
+	struct ao_options ao;
+};
+
+static int parse_size(const char *s, int *w, int *h)
+{
+	char *x = strchr(s, 'x');
+	char buf[64];
+	long a, b;
+
+	if (!x || strlen(s) >= sizeof(buf))
+		return -1;
+	memcpy(buf, s, (size_t)(x - s));
+	buf[x - s] = '\0';
+	if (cli_parse_int(buf, 1, 65536, &a) || cli_parse_int(x + 1, 1, 65536, &b))
+		return -1;
+	*w = (int)a;
+	*h = (int)b;
+	return 0;
+}
+
+static int parse_args(int argc, char **argv, struct bake_args *a)
+{
+	enum { O_RES = 256, O_SIZE, O_SAMPLES, O_DISTANCE, O_FALLOFF, O_BACKFACES, O_SUPERSAMPLE,
+	       O_MARGIN, O_MATERIAL, O_BENT, O_SEED, O_THREADS, O_TYPE };
+	static const struct option longopts[] = {
+		{ "output", required_argument, NULL, 'o' },
+		{ "res", required_argument, NULL, O_RES },
+		{ "size", required_argument, NULL, O_SIZE },
+		{ "samples", required_argument, NULL, O_SAMPLES },
+		{ "distance", required_argument, NULL, O_DISTANCE },
+		{ "falloff", required_argument, NULL, O_FALLOFF },
+		{ "backfaces", required_argument, NULL, O_BACKFACES },
+		{ "supersample", required_argument, NULL, O_SUPERSAMPLE },
+		{ "margin", required_argument, NULL, O_MARGIN },
+		{ "material", required_argument, NULL, O_MATERIAL },
+		{ "bent-normals", required_argument, NULL, O_BENT },
+		{ "seed", required_argument, NULL, O_SEED },
+		{ "threads", required_argument, NULL, O_THREADS },
+		{ "type", required_argument, NULL, O_TYPE },
+		{ "quiet", no_argument, NULL, 'q' },
+		{ "verbose", no_argument, NULL, 'v' },
+		{ "help", no_argument, NULL, 'h' },
+		{ NULL, 0, NULL, 0 }
+	};
+	int opt;
+	long v;
+
+	memset(a, 0, sizeof(*a));
+	a->ao.width = a->ao.height = BAKE_AO_DEFAULT_RES;
+	a->ao.samples = BAKE_AO_DEFAULT_SAMPLES;
+	a->ao.supersample = 1;
+	a->ao.margin = BAKE_AO_DEFAULT_MARGIN;
+	optind = 1;
+	opterr = 0;
+	while ((opt = getopt_long(argc, argv, ":o:qvh", longopts, NULL)) != -1) {
+		switch (opt) {
+		case 'o':
+			a->out_path = optarg;
+			break;
+		case O_RES:
+			if (cli_parse_int(optarg, 1, 65536, &v))
+				return cli_usage_error("bake ao", "--res takes a size from 1 to 65536, not '%s'", optarg);
+			a->ao.width = a->ao.height = (int)v;
+			break;
+		case O_SIZE:
+			if (parse_size(optarg, &a->ao.width, &a->ao.height))
+				return cli_usage_error("bake ao", "--size takes WxH (e.g. 2048x1024), not '%s'", optarg);
+			break;
+		case O_SAMPLES:
+			if (cli_parse_int(optarg, 1, 1 << 20, &v))
+				return cli_usage_error("bake ao", "--samples takes a count from 1 to 1048576, not '%s'", optarg);
+			a->ao.samples = (int)v;
+			break;
+		case O_DISTANCE: {
+			char buf[64];
+			size_t len = strlen(optarg);
+			a->distance_percent = len > 1 && optarg[len - 1] == '%';
+			if (len >= sizeof(buf))
+				return cli_usage_error("bake ao", "--distance '%s' is too long", optarg);
+			memcpy(buf, optarg, len + 1);
+			if (a->distance_percent)
+				buf[len - 1] = '\0';
+			if (cli_parse_double(buf, 0.0, 1e30, &a->distance))
+				return cli_usage_error("bake ao", "--distance takes a length >= 0 or a percentage, not '%s'", optarg);
+			break;
+		}
+		case O_FALLOFF:
+			if (!strcmp(optarg, "none"))
+				a->ao.falloff = AO_FALLOFF_NONE;
+			else if (!strcmp(optarg, "linear"))
+				a->ao.falloff = AO_FALLOFF_LINEAR;
+			else if (!strcmp(optarg, "smooth"))
+				a->ao.falloff = AO_FALLOFF_SMOOTH;
+			else
+				return cli_usage_error("bake ao", "--falloff takes none, linear or smooth, not '%s'", optarg);
+			break;
+		case O_BACKFACES:
+			if (!strcmp(optarg, "count"))
+				a->ao.backfaces = AO_BACKFACES_COUNT;
+			else if (!strcmp(optarg, "ignore"))
+				a->ao.backfaces = AO_BACKFACES_IGNORE;
+			else
+				return cli_usage_error("bake ao", "--backfaces takes count or ignore, not '%s'", optarg);
+			break;
+		case O_SUPERSAMPLE:
+			if (cli_parse_int(optarg, 1, 4, &v) || v == 3)
+				return cli_usage_error("bake ao", "--supersample takes 1, 2 or 4, not '%s'", optarg);
+			a->ao.supersample = (int)v;
+			break;
+		case O_MARGIN:
+			if (!strcmp(optarg, "all"))
+				a->ao.margin = -1;
+			else if (cli_parse_int(optarg, 0, 65536, &v))
+				return cli_usage_error("bake ao", "--margin takes texels >= 0 or 'all', not '%s'", optarg);
+			else
+				a->ao.margin = (int)v;
+			break;
+		case O_MATERIAL:
+			if (a->nmaterials == MAX_MATERIALS)
+				return cli_usage_error("bake ao", "at most %d --material options", MAX_MATERIALS);
+			a->materials[a->nmaterials++] = optarg;
+			break;
+		case O_BENT:
+			a->bent_path = optarg;
+			a->ao.want_bent_normals = 1;
+			break;
+		case O_SEED:
+			if (cli_parse_int(optarg, 0, INT32_MAX, &v))
+				return cli_usage_error("bake ao", "--seed takes a whole number >= 0, not '%s'", optarg);
+			a->ao.seed = (uint64_t)v;
+			break;
+		case O_THREADS:
+			if (cli_parse_int(optarg, 0, 1024, &v))
+				return cli_usage_error("bake ao", "--threads takes a count >= 0, not '%s'", optarg);
+			a->ao.threads = (int)v;
+			break;
+		case O_TYPE:
+			if (!strcmp(optarg, "uint8"))
+				a->type = PIXEL_U8;
+			else if (!strcmp(optarg, "uint16"))
+				a->type = PIXEL_U16;
+			else if (!strcmp(optarg, "half"))
+				a->type = PIXEL_HALF;
+			else if (!strcmp(optarg, "float"))
+				a->type = PIXEL_FLOAT;
+			else
+				return cli_usage_error("bake ao", "--type takes uint8, uint16, half or float, not '%s'", optarg);
+			break;
+		case 'q':
+			cli_verbosity = 0;
+			break;
+		case 'v':
+			cli_verbosity = 2;
+			break;
+		case 'h':
+			fputs(bake_usage, stdout);
+			a->help_shown = 1;
+			return 0;
+		case ':':
+			return cli_usage_error("bake ao", "option '%s' needs a value", argv[optind - 1]);
+		default:
+			return cli_usage_error("bake ao", "unknown option '%s'", argv[optind - 1]);
+		}
+	}
+	if (optind >= argc)
+		return cli_usage_error("bake ao", "no mesh given");
+	if (optind + 1 < argc)
+		return cli_usage_error("bake ao", "one mesh at a time ('%s' is extra)", argv[optind + 1]);
+	a->mesh_path = argv[optind];
+	if (!a->out_path)
+		return cli_usage_error("bake ao", "no output given (-o FILE)");
+	if (a->bent_path && !strcmp(a->bent_path, a->out_path))
+		return cli_usage_error("bake ao", "--bent-normals must differ from -o");
+	return 0;
+}
+
+struct progress_state {
+	const char *name;
+	int last_percent;
+};
+
+static void show_progress(void *ctx, size_t done, size_t total)
+{
+	struct progress_state *p = ctx;
+	int percent = total ? (int)(100 * done / total) : 100;
+
+	if (percent == p->last_percent)
+		return;
+	p->last_percent = percent;
+	fprintf(stderr, "\rbaking '%s': %3d%%%s", p->name, percent, percent == 100 ? "\n" : "");
+	fflush(stderr);
+}
+
+static void warn_topology(const struct bake_args *a, const struct mesh *m, const struct ao_stats *st)
+{
+	const char *mesh = a->mesh_path;
+
+	if (st->raster.overlap_texels) {
+		if (st->raster.overlap_between_materials && !a->nmaterials)
+			cli_warning("'%s': UV islands of different materials overlap on %zu texels; bake each "
+				    "material to its own map with --material NAME", mesh, st->raster.overlap_texels);
+		else
+			cli_warning("'%s': overlapping UV islands on %zu texels (mirrored or stacked UVs); "
+				    "the first triangle by index wins each texel", mesh, st->raster.overlap_texels);
+	}
+	if (st->raster.outside_tris)
+		cli_warning("'%s': %zu triangles have UVs outside [0,1]; only their part inside the map is baked",
+			    mesh, st->raster.outside_tris);
+	if (st->raster.degenerate_uv_tris)
+		cli_warning("'%s': %zu triangles have zero UV area and were skipped", mesh,
+			    st->raster.degenerate_uv_tris);
+	if (st->raster.degenerate_world_tris)
+		cli_warning("'%s': %zu triangles have zero area and were skipped", mesh,
+			    st->raster.degenerate_world_tris);
+	if (m->topo.skipped_faces)
+		cli_warning("'%s': %zu faces could not be loaded", mesh, m->topo.skipped_faces);
+	if (cli_verbosity >= 2)
+		fprintf(stderr, "'%s': %zu vertices, %zu triangles, %d materials; %zu boundary, %zu non-manifold, "
+			"%zu UV-seam edges; %zu texels covered\n", mesh, m->nverts, m->ntris, m->nmaterials,
+			m->topo.boundary_edges, m->topo.nonmanifold_edges, m->topo.uv_seam_edges,
+			st->covered_texels);
+}
+
+/* Selected triangles for --material; NULL selection = all. */
+static int select_materials(const struct bake_args *a, const struct mesh *m, uint8_t **sel,
+			    struct error *err)
+{
+	int i;
+	size_t t;
+
+	*sel = NULL;
+	if (!a->nmaterials)
+		return 0;
+	*sel = calloc(m->ntris ? m->ntris : 1, 1);
+	if (!*sel)
+		return error_set(err, ERR_NOMEM, "out of memory");
+	for (i = 0; i < a->nmaterials; i++) {
+		int mi = mesh_find_material(m, a->materials[i]);
+		if (mi < 0) {
+			char names[512] = "";
+			int k;
+			for (k = 0; k < m->nmaterials && strlen(names) < sizeof(names) - 140; k++) {
+				strcat(names, k ? ", " : "");
+				strncat(names, m->materials[k].name, 128);
+			}
+			return error_set(err, ERR_NOTFOUND, "'%s' has no material '%s' (it has: %s)",
+					 a->mesh_path, a->materials[i], m->nmaterials ? names : "none");
+		}
+		for (t = 0; t < m->ntris; t++)
+			if (m->tri_material && m->tri_material[t] == mi)
+				(*sel)[t] = 1;
+	}
+	return 0;
+}
+
+/* Writes every output to its claimed temporary, then renames them all into place. */
+static int write_outputs(const struct bake_args *a, const struct ao_result *res,
+			 struct image_write_options *wopt, const char *out_tmp,
+			 const char *bent_tmp, struct error *err)
+{
+	if (image_write(out_tmp, &res->ao, wopt, err))
+		return -1;
+	wopt->colorspace = "raw";	/* bent normals are data */
+	if (a->bent_path && image_write(bent_tmp, &res->bent, wopt, err))
+		return -1;
+	if (fs_commit(out_tmp, a->out_path, err))
+		return -1;
+	return a->bent_path ? fs_commit(bent_tmp, a->bent_path, err) : 0;
+}
+
+static int bake_ao_main(int argc, char **argv)
+{
+	struct bake_args a;
+	struct mesh m;
+	struct ao_result res;
+	struct error err = ERROR_INIT;
+	struct progress_state prog = { NULL, -1 };
+	char out_tmp[4200] = "", bent_tmp[4200] = "";
+	char meta_vals[12][600];
+	struct image_meta meta[12];
+	struct image_write_options wopt;
+	uint8_t *sel = NULL;
+	double diag;
+	int rc, nmeta = 0, status = EXIT_OK;
+
+	memset(&m, 0, sizeof(m));
+	memset(&res, 0, sizeof(res));
+	rc = parse_args(argc, argv, &a);
+	if (rc || a.help_shown)
+		return rc;
+
+	if (mesh_read(a.mesh_path, &m, &err))
+		return cli_fail(&err, EXIT_INPUT);
+	if (!m.corner_uvs) {
+		error_set(&err, ERR_FORMAT, "'%s' has no UVs: AO is baked in UV space; unwrap the mesh first",
+			  a.mesh_path);
+		status = cli_fail(&err, EXIT_INPUT);
+		goto cleanup;
+	}
+	if (select_materials(&a, &m, &sel, &err)) {
+		status = cli_fail(&err, EXIT_INPUT);
+		goto cleanup;
+	}
+	/* Claim the outputs now: an unwritable path fails before the bake, not after. */
+	if (fs_temp_sibling(a.out_path, out_tmp, sizeof(out_tmp), &err) ||
+	    (a.bent_path && fs_temp_sibling(a.bent_path, bent_tmp, sizeof(bent_tmp), &err))) {
+		status = cli_fail(&err, EXIT_OUTPUT);
+		goto cleanup;
+	}
+
+	diag = mesh_diagonal(&m);
+	a.ao.distance = a.distance_percent ? a.distance * 0.01 * diag : a.distance;
+	a.ao.tri_selected = sel;
+	if (isatty(STDERR_FILENO) && cli_verbosity >= 1) {
+		prog.name = a.mesh_path;
+		a.ao.progress = show_progress;
+		a.ao.progress_ctx = &prog;
+	}
+	if (ao_bake(&m, &a.ao, &res, &err)) {
+		char msg[sizeof(err.msg)];
+		snprintf(msg, sizeof(msg), "%s", err.msg);
+		error_clear(&err);
+		error_set(&err, ERR_FORMAT, "cannot bake '%s': %s", a.mesh_path, msg);
+		status = cli_fail(&err, EXIT_INPUT);
+		goto cleanup;
+	}
+	warn_topology(&a, &m, &res.stats);
+
+	/* Bake settings travel with the map. */
+#define META(key, ...) do { snprintf(meta_vals[nmeta], sizeof(meta_vals[0]), __VA_ARGS__); \
+		meta[nmeta].name = key; meta[nmeta].value = meta_vals[nmeta]; nmeta++; } while (0)
+	META("Software", "lightable %s", LIGHTABLE_VERSION);
+	META("lightable:bake", "ao");
+	META("lightable:mesh", "%s", a.mesh_path);
+	META("lightable:samples", "%d", a.ao.samples);
+	META("lightable:distance", "%.9g", a.ao.distance);
+	META("lightable:falloff", "%s", a.ao.falloff == AO_FALLOFF_NONE ? "none" :
+	     a.ao.falloff == AO_FALLOFF_LINEAR ? "linear" : "smooth");
+	META("lightable:backfaces", "%s", a.ao.backfaces == AO_BACKFACES_COUNT ? "count" : "ignore");
+	META("lightable:supersample", "%d", a.ao.supersample);
+	META("lightable:margin", "%d", a.ao.margin);
+	META("lightable:seed", "%llu", (unsigned long long)a.ao.seed);
+	META("lightable:materials", "%s%s%s", a.nmaterials ? a.materials[0] : "all",
+	     a.nmaterials > 1 ? " +" : "", a.nmaterials > 1 ? "more" : "");
+	META("lightable:noise_rms", "%.6f", res.stats.mean_stderr);
+#undef META
+	memset(&wopt, 0, sizeof(wopt));
+	wopt.type = a.type;
+	wopt.colorspace = "linear";
+	wopt.meta = meta;
+	wopt.nmeta = nmeta;
+	wopt.dither = a.type == PIXEL_U8;
+	if (write_outputs(&a, &res, &wopt, out_tmp, bent_tmp, &err)) {
+		status = cli_fail(&err, EXIT_OUTPUT);
+		goto cleanup;
+	}
+	out_tmp[0] = bent_tmp[0] = '\0';
+	if (cli_verbosity >= 1)
+		fprintf(stderr, "baked '%s' %dx%d: %d rays/texel, %.2f s, %.1f Mrays/s, est. noise %.4f rms\n",
+			a.mesh_path, a.ao.width, a.ao.height, a.ao.samples, res.stats.seconds,
+			res.stats.seconds > 0 ? (double)res.stats.rays / res.stats.seconds * 1e-6 : 0.0,
+			res.stats.mean_stderr);
+cleanup:
+	if (out_tmp[0])
+		unlink(out_tmp);
+	if (bent_tmp[0])
+		unlink(bent_tmp);
+	free(sel);
+	ao_result_release(&res);
+	mesh_release(&m);
+	return status;
+}
+
+int cmd_bake(int argc, char **argv)
+{
+	if (argc < 2 || !strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+		fputs(bake_group_usage, argc < 2 ? stderr : stdout);
+		return argc < 2 ? EXIT_USAGE : EXIT_OK;
+	}
+	if (!strcmp(argv[1], "ao"))
+		return bake_ao_main(argc - 1, argv + 1);
+	cli_error("unknown bake target '%s' (lightable bake ao)", argv[1]);
+	return EXIT_USAGE;
+}
