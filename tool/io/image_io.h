@@ -38,7 +38,10 @@ struct image_read_options {
 /* Header only: no pixels are read.  Applies max_pixels when opt is given. */
 int image_read_info(const char *path, const struct image_read_options *opt,
 		    struct image_info *info, struct error *err) LT_NOEXCEPT;
-/* Reads the whole first subimage.  opt may be NULL.  info may be NULL. */
+/*
+ * Reads the whole first subimage into img (overwritten, not freed: pass a
+ * fresh or released image; zeroed on failure).  opt and info may be NULL.
+ */
 int image_read(const char *path, const struct image_read_options *opt,
 	       struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
 
@@ -58,6 +61,13 @@ struct image_write_options {
 /* Writes atomically; refuses unknown extensions and types the format can't hold. */
 int image_write(const char *path, const struct image *img,
 		const struct image_write_options *opt, struct error *err) LT_NOEXCEPT;
+
+/*
+ * Reads one string metadata item (as written by image_write's meta) into
+ * out.  ERR_NOTFOUND when the file has no such item.
+ */
+int image_read_meta(const char *path, const char *name, char *out, size_t outsize,
+		    struct error *err) LT_NOEXCEPT;
 
 /* "OpenImageIO 2.4.7" for --version. */
 const char *image_io_version(void) LT_NOEXCEPT;
