@@ -6,5 +6,7 @@
 
 int cmd_bake(int argc, char **argv);	/* nested: bake ao */
 extern const struct command cmd_bake_entry;
+int cmd_hook(int argc, char **argv);	/* nested: hook install|uninstall */
+extern const struct command cmd_hook_entry;
 
 #endif

@@ -20,6 +20,7 @@ static const struct command help_entry = {
 
 static const struct command *const commands[] = {
 	&cmd_bake_entry,
+	&cmd_hook_entry,
 	&help_entry,
 };
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
