@@ -3,9 +3,16 @@
  * AO (and bent normals) -> gutter fill.
  *
  * Invariant: a texel's value depends only on the mesh, the options and the
- * texel's index (its directions come from an Owen-scrambled Sobol set
- * seeded by hash(seed, texel, sub-sample)); threads only choose which
- * tiles they take, so any --threads gives identical pixels.
+ * texel's index; threads only choose which tiles they take, so any
+ * --threads gives identical pixels.
+ *
+ * Directions: one Owen-scrambled Sobol set of rays_per_sample points is made
+ * per bake (from --seed); each sample point XORs it with its own 2 x 32-bit
+ * digital shift, hash(seed, texel, sub-sample).  A digital shift of a
+ * (0, m, 2)-net is again a (0, m, 2)-net, so every texel keeps the set's
+ * stratification while its error pattern is decorrelated from its
+ * neighbours', at the cost of two XORs per ray (a full per-texel Owen
+ * scramble cost more than the ray casting itself; docs/bake.md).
  *
  * Each ray starts at the sample point pushed a few ulps off the triangle's
  * plane on the side the ray leaves by, and the filter in rays.c skips the
@@ -43,6 +50,7 @@ struct bake_ctx {
 	const struct tri_frame *frames;
 	float max_t;
 	int rays_per_sample;
+	const uint32_t *set_bits;	/* 2 * rays_per_sample: the bake's Owen-scrambled Sobol set */
 	float *ao, *bent, *stderr_map;
 };
 
@@ -175,6 +183,7 @@ static float falloff_weight(enum ao_falloff f, float t, float max_t)
 
 struct sample_point {
 	double p[3];
+	struct vec3 above, below;	/* ray origins off the plane, on each side of ng */
 	struct vec3 ns, ng, t, b;
 	float magnitude;
 	uint32_t tri;
@@ -211,13 +220,15 @@ static void sample_point_at(const struct bake_ctx *c, const struct uv_sample *s,
 		sp->b = v3_scale(sp->b, -1.0f);	/* mirrored UVs */
 	sp->magnitude = c->frames[s->tri].magnitude;
 	sp->tri = s->tri;
+	sp->above = ray_offset_origin(sp->p, ng, sp->magnitude);
+	sp->below = ray_offset_origin(sp->p, v3_scale(ng, -1.0f), sp->magnitude);
 }
 
 /*
  * Traces 'count' cosine rays around sp; accumulates the unoccluded weight
  * sum, its square sum and the bent direction.
  */
-static void trace_sample(const struct bake_ctx *c, const struct sample_point *sp, uint32_t seed,
+static void trace_sample(const struct bake_ctx *c, const struct sample_point *sp, uint32_t shift,
 			 int count, double *sum, double *sum2, struct vec3 *bent)
 {
 	int want_t = c->opt->falloff != AO_FALLOFF_NONE && isfinite(c->max_t);
@@ -229,16 +240,16 @@ static void trace_sample(const struct bake_ctx *c, const struct sample_point *sp
 	for (base = 0; base < count; base += RAY_STREAM) {
 		int n = count - base < RAY_STREAM ? count - base : RAY_STREAM;
 		for (i = 0; i < n; i++) {
-			float u0, u1, x, y, z;
+			const uint32_t *bits = c->set_bits + 2 * (size_t)(base + i);
+			float x, y, z;
 			struct vec3 d, o;
 			struct RTCRay *r = want_t ? &hits[i].ray : &rays[i];
 
-			sobol_owen_2d((uint32_t)(base + i), seed, &u0, &u1);
-			sample_cosine_hemisphere(u0, u1, &x, &y, &z);
+			sample_cosine_hemisphere_fast(fixed_to_unit(bits[0] ^ shift),
+						      fixed_to_unit(bits[1] ^ hash_u32(shift)), &x, &y, &z);
 			d = v3_add(v3_add(v3_scale(sp->t, x), v3_scale(sp->b, y)), v3_scale(sp->ns, z));
 			dirs[i] = d;
-			o = ray_offset_origin(sp->p, v3_dot(d, sp->ng) >= 0.0f ? sp->ng : v3_scale(sp->ng, -1.0f),
-					      sp->magnitude);
+			o = v3_dot(d, sp->ng) >= 0.0f ? sp->above : sp->below;
 			r->org_x = o.x;
 			r->org_y = o.y;
 			r->org_z = o.z;
@@ -290,13 +301,13 @@ static void bake_tile(const struct bake_ctx *c, int tx, int ty)
 			for (s = 0; s < ss2; s++) {
 				const struct uv_sample *us = &r->samples[texel * ss2 + s];
 				struct sample_point sp;
-				uint32_t seed;
+				uint32_t shift;
 				if (us->tri == UV_NO_TRI)
 					continue;
 				sample_point_at(c, us, &sp);
-				seed = hash_combine(hash_combine((uint32_t)c->opt->seed ^ (uint32_t)(c->opt->seed >> 32),
-								 (uint32_t)texel), (uint32_t)s);
-				trace_sample(c, &sp, seed, c->rays_per_sample, &sum, &sum2, &bent);
+				shift = hash_combine(hash_combine((uint32_t)c->opt->seed ^ (uint32_t)(c->opt->seed >> 32),
+								  (uint32_t)texel), (uint32_t)s);
+				trace_sample(c, &sp, shift, c->rays_per_sample, &sum, &sum2, &bent);
 				rays += c->rays_per_sample;
 				nsum = v3_add(nsum, sp.ns);
 				tsum = v3_add(tsum, sp.t);
@@ -353,6 +364,7 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	struct tri_frame *frames = NULL;
 	float *own_normals = NULL, *stderr_map = NULL;
 	uint8_t *filled = NULL;
+	uint32_t *set_bits = NULL;
 	struct bake_ctx c;
 	int ss, ntx, nty, ntiles, threads, ret = -1;
 	size_t n, i, done = 0;
@@ -401,6 +413,15 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 		goto cleanup;
 	}
 	triangle_frames(m, rs.tri_normals, frames);
+	c.rays_per_sample = opt->samples / (ss * ss) > 0 ? opt->samples / (ss * ss) : 1;
+	set_bits = malloc(2 * (size_t)c.rays_per_sample * sizeof(uint32_t));
+	if (!set_bits) {
+		error_set(err, ERR_NOMEM, "out of memory for the sample set");
+		goto cleanup;
+	}
+	for (i = 0; i < (size_t)c.rays_per_sample; i++)
+		sobol_owen_2d_bits((uint32_t)i, hash_u32((uint32_t)opt->seed ^ 0xa0761d65U),
+				   &set_bits[2 * i], &set_bits[2 * i + 1]);
 
 	c.m = m;
 	c.opt = opt;
@@ -409,7 +430,7 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	c.corner_normals = m->corner_normals ? m->corner_normals : own_normals;
 	c.frames = frames;
 	c.max_t = opt->distance > 0.0 ? (float)opt->distance : INFINITY;
-	c.rays_per_sample = opt->samples / (ss * ss) > 0 ? opt->samples / (ss * ss) : 1;
+	c.set_bits = set_bits;
 	c.ao = res->ao.data;
 	c.bent = opt->want_bent_normals ? res->bent.data : NULL;
 	c.stderr_map = stderr_map;
@@ -477,6 +498,7 @@ cleanup:
 	free(own_normals);
 	free(stderr_map);
 	free(filled);
+	free(set_bits);
 	if (ret)
 		ao_result_release(res);
 	return ret;

@@ -38,20 +38,22 @@ static uint32_t sobol_dim1(uint32_t i)
 	return r;
 }
 
-static float to_unit(uint32_t x)
+void sobol_owen_2d_bits(uint32_t i, uint32_t seed, uint32_t *x, uint32_t *y)
 {
-	/* 24 bits keep the value strictly below 1 in float. */
-	return (float)(x >> 8) * (1.0f / 16777216.0f);
+	uint32_t idx = nested_uniform_scramble(i, hash_combine(seed, 0x5bd1e995U));
+
+	/* Sobol dimension 0 is van der Corput: the bit-reversed index. */
+	*x = nested_uniform_scramble(reverse_bits(idx), hash_combine(seed, 1));
+	*y = nested_uniform_scramble(sobol_dim1(idx), hash_combine(seed, 2));
 }
 
 void sobol_owen_2d(uint32_t i, uint32_t seed, float *u0, float *u1)
 {
-	uint32_t idx = nested_uniform_scramble(i, hash_combine(seed, 0x5bd1e995U));
-	uint32_t x = reverse_bits(idx);		/* Sobol dimension 0: van der Corput */
-	uint32_t y = sobol_dim1(idx);
+	uint32_t x, y;
 
-	*u0 = to_unit(nested_uniform_scramble(x, hash_combine(seed, 1)));
-	*u1 = to_unit(nested_uniform_scramble(y, hash_combine(seed, 2)));
+	sobol_owen_2d_bits(i, seed, &x, &y);
+	*u0 = fixed_to_unit(x);
+	*u1 = fixed_to_unit(y);
 }
 
 void sample_cosine_hemisphere(float u0, float u1, float *x, float *y, float *z)

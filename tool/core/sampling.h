@@ -10,6 +10,7 @@
 #ifndef LT_SAMPLING_H
 #define LT_SAMPLING_H
 
+#include <math.h>
 #include <stdint.h>
 
 /* A 32-bit integer hash with good avalanche (lowbias32, C. Wellons 2018). */
@@ -29,6 +30,18 @@ static inline uint32_t hash_combine(uint32_t seed, uint32_t v)
 }
 
 /*
+ * Point i of an Owen-scrambled 2D Sobol set for 'seed', as 32-bit fixed
+ * point; sobol_owen_2d() gives the same point in [0, 1).
+ */
+void sobol_owen_2d_bits(uint32_t i, uint32_t seed, uint32_t *x, uint32_t *y);
+
+/* 32-bit fixed point to [0, 1) in float (24 bits, so never 1.0f). */
+static inline float fixed_to_unit(uint32_t x)
+{
+	return (float)(x >> 8) * (1.0f / 16777216.0f);
+}
+
+/*
  * Point i of an Owen-scrambled 2D Sobol set for 'seed'.  The index is
  * shuffled too (Burley 2020, sec. 4), so any prefix of n points is a
  * stratified set.  Outputs in [0, 1).
@@ -41,5 +54,35 @@ void sobol_owen_2d(uint32_t i, uint32_t seed, float *u0, float *u1);
  * hemisphere), which keeps the stratification of the input points.
  */
 void sample_cosine_hemisphere(float u0, float u1, float *x, float *y, float *z);
+
+/*
+ * The same map without libm: the concentric map's angle always lies in
+ * [-pi/4, pi/4] about an axis, where short polynomials give sin and cos to
+ * within 2e-7 (Taylor to degree 9 / 8).  This is the hot path of the bake.
+ */
+static inline void sample_cosine_hemisphere_fast(float u0, float u1, float *x, float *y, float *z)
+{
+	const float quarter_pi = 0.78539816339744830962f;
+	float a = 2.0f * u0 - 1.0f, b = 2.0f * u1 - 1.0f;
+	float r, t, t2, s, c, d2;
+	int swap;
+
+	if (a == 0.0f && b == 0.0f) {
+		*x = *y = 0.0f;
+		*z = 1.0f;
+		return;
+	}
+	swap = !(a * a > b * b);
+	r = swap ? b : a;
+	t = quarter_pi * (swap ? a / b : b / a);	/* in [-pi/4, pi/4] */
+	t2 = t * t;
+	s = t * (1.0f - t2 * (1.0f / 6.0f - t2 * (1.0f / 120.0f - t2 * (1.0f / 5040.0f - t2 * (1.0f / 362880.0f)))));
+	c = 1.0f - t2 * (0.5f - t2 * (1.0f / 24.0f - t2 * (1.0f / 720.0f - t2 * (1.0f / 40320.0f))));
+	/* angle = t about +x, or pi/2 - t about +y */
+	*x = r * (swap ? s : c);
+	*y = r * (swap ? c : s);
+	d2 = 1.0f - (*x * *x + *y * *y);
+	*z = d2 > 0.0f ? sqrtf(d2) : 0.0f;
+}
 
 #endif
