@@ -36,7 +36,7 @@ endif
 # Debian packages the tool builds against, and what tests and benches add.
 DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
              libopenmesh-dev libembree-dev libinih-dev libcjson-dev
-DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools
+DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-commit
 DEPS_BENCH = $(DEPS_TEST) blender time
 
 PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson 2>/dev/null)
