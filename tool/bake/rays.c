@@ -7,6 +7,7 @@
 #include <string.h>
 #include <xmmintrin.h>
 #include "bake/rays.h"
+#include "bake/texel_gbuffer.h"
 
 static void device_error_cb(void *user, enum RTCError code, const char *str)
 {
@@ -74,7 +75,6 @@ int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
 	RTCGeometry geom = NULL;
 	float *vb;
 	unsigned *ib;
-	size_t t;
 
 	memset(rs, 0, sizeof(*rs));
 	rs->mesh = m;
@@ -84,15 +84,7 @@ int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
 	rs->tri_normals = malloc(3 * m->ntris * sizeof(float));
 	if (!rs->tri_normals && m->ntris)
 		return error_set(err, ERR_NOMEM, "out of memory for triangle normals");
-	for (t = 0; t < m->ntris; t++) {
-		struct vec3 p0 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t]);
-		struct vec3 p1 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t + 1]);
-		struct vec3 p2 = v3_load(m->positions + 3 * (size_t)m->tri_verts[3 * t + 2]);
-		struct vec3 n = v3_normalize_or(v3_cross(v3_sub(p1, p0), v3_sub(p2, p0)), v3(0, 0, 1));
-		rs->tri_normals[3 * t] = n.x;
-		rs->tri_normals[3 * t + 1] = n.y;
-		rs->tri_normals[3 * t + 2] = n.z;
-	}
+	mesh_triangle_normals(m, rs->tri_normals);
 	snprintf(config, sizeof(config), "threads=%d", opt && opt->threads > 0 ? opt->threads : 0);
 	rs->device = rtcNewDevice(config);
 	if (!rs->device) {

@@ -150,6 +150,12 @@ static double world_area2(const struct mesh *m, size_t tri)
 	return sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
 }
 
+static int floor_clamped(double v, int lo, int hi)
+{
+	v = floor(v);
+	return v < lo ? lo : v > hi ? hi : (int)v;
+}
+
 /* Per sample: the rank of its current owner (lower is better). */
 struct rank {
 	float dist2;		/* squared distance in texels; -1 = inside by fill rule */
@@ -223,14 +229,11 @@ int uv_raster_build(const struct mesh *m, const struct uv_raster_options *opt,
 			r->stats.degenerate_world_tris++;
 			continue;
 		}
-		x0 = (int)floor(fmin(tr.x[0], fmin(tr.x[1], tr.x[2])));
-		x1 = (int)floor(fmax(tr.x[0], fmax(tr.x[1], tr.x[2])));
-		y0 = (int)floor(fmin(tr.y[0], fmin(tr.y[1], tr.y[2])));
-		y1 = (int)floor(fmax(tr.y[0], fmax(tr.y[1], tr.y[2])));
-		x0 = x0 < 0 ? 0 : x0;
-		y0 = y0 < 0 ? 0 : y0;
-		x1 = x1 >= w ? w - 1 : x1;
-		y1 = y1 >= h ? h - 1 : y1;
+		/* clamped before the cast: UVs far outside [0, 1] must not overflow int */
+		x0 = floor_clamped(fmin(tr.x[0], fmin(tr.x[1], tr.x[2])), 0, w);
+		x1 = floor_clamped(fmax(tr.x[0], fmax(tr.x[1], tr.x[2])), -1, w - 1);
+		y0 = floor_clamped(fmin(tr.y[0], fmin(tr.y[1], tr.y[2])), 0, h);
+		y1 = floor_clamped(fmax(tr.y[0], fmax(tr.y[1], tr.y[2])), -1, h - 1);
 		for (y = y0; y <= y1; y++) {
 			for (x = x0; x <= x1; x++) {
 				int row = h - 1 - y;	/* image row: row 0 on top */

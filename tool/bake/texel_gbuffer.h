@@ -1,0 +1,55 @@
+/*
+ * texel_gbuffer.h - the texel G-buffer every texel-space pass stands on
+ * (the AO bake now; the skin irradiance passes and the baked-AO check next).
+ *
+ * It is kept compact: the UV raster holds, per sample, only the triangle
+ * and two barycentrics (12 bytes); texel_gbuffer_point() expands a sample
+ * into world position (in double), geometric and shading normals and the
+ * tangent frame on demand, so a 4096 x 4096 map costs 200 MB, not 1.3 GB.
+ * Shading normals are the file's, or crease-angle normals when it has none;
+ * the tangent frame is the per-triangle UV gradient, Gram-Schmidt'ed to the
+ * shading normal, with the bitangent's sign kept for mirrored UVs.
+ */
+#ifndef LT_TEXEL_GBUFFER_H
+#define LT_TEXEL_GBUFFER_H
+
+#include <stdint.h>
+#include "bake/uv_raster.h"
+#include "core/error.h"
+#include "core/mesh.h"
+#include "core/vec.h"
+
+/* Per-triangle data the texel loop needs, computed once. */
+struct tri_frame {
+	struct vec3 tangent, bitangent;	/* dP/du, dP/dv directions (unit) */
+	float magnitude;		/* largest |coordinate| of its corners (ray offsets) */
+};
+
+struct texel_gbuffer {
+	const struct mesh *mesh;
+	struct uv_raster raster;	/* owned */
+	float *tri_normals;		/* 3 * ntris unit geometric normals (mesh winding) */
+	const float *corner_normals;	/* 9 * ntris: the file's or own_normals */
+	float *own_normals;		/* crease-angle normals when the file has none */
+	struct tri_frame *frames;	/* ntris */
+};
+
+struct texel_point {
+	double p[3];			/* world position, exactly on the triangle */
+	struct vec3 ng;			/* geometric normal, on the shading normal's side */
+	struct vec3 ns, t, b;		/* shading normal and tangent frame (orthonormal) */
+	float magnitude;
+	uint32_t tri;
+};
+
+int texel_gbuffer_build(struct texel_gbuffer *gb, const struct mesh *m,
+			const struct uv_raster_options *opt, struct error *err);
+void texel_gbuffer_release(struct texel_gbuffer *gb);
+/* Expands a covered sample (s->tri != UV_NO_TRI). */
+void texel_gbuffer_point(const struct texel_gbuffer *gb, const struct uv_sample *s,
+			 struct texel_point *tp);
+
+/* Unit geometric normals of every triangle (mesh winding), 3 * ntris floats. */
+void mesh_triangle_normals(const struct mesh *m, float *out);
+
+#endif
