@@ -6,6 +6,7 @@
 #define _GNU_SOURCE
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -374,6 +375,55 @@ static void test_display(void)
 	color_config_free(cfg);
 }
 
+struct thread_job {
+	struct color_config *cfg;
+	float px[3 * 2000];
+	int failed;
+};
+
+static void *convert_job(void *arg)
+{
+	struct thread_job *job = arg;
+	struct error err = ERROR_INIT;
+	int i;
+
+	for (i = 0; i < 3 * 2000; i++)
+		job->px[i] = (float)(i % 256) / 255.0f;
+	job->failed = color_convert(job->cfg, "sRGB", "linear", job->px, 2000, 3, &err) ||
+		      color_convert(job->cfg, "linear", "Gamma 2.2", job->px, 2000, 3, &err);
+	return NULL;
+}
+
+/* One config shared by several threads (OpenColorIO's processor cache is locked). */
+static void test_threads(void)
+{
+	struct color_config *cfg = load_bundled();
+	static struct thread_job jobs[4];
+	pthread_t tid[4];
+	int t, i, bad = 0;
+
+	if (!cfg) {
+		CHECK(cfg != NULL);
+		return;
+	}
+	for (t = 0; t < 4; t++) {
+		jobs[t].cfg = cfg;
+		CHECK(pthread_create(&tid[t], NULL, convert_job, &jobs[t]) == 0);
+	}
+	for (t = 0; t < 4; t++)
+		pthread_join(tid[t], NULL);
+	for (t = 0; t < 4; t++) {
+		CHECK(jobs[t].failed == 0);
+		for (i = 0; i < 3 * 2000; i++) {
+			double v = (double)(i % 256) / 255.0;
+			if (fabs(jobs[t].px[i] - pow(srgb_decode(v), 1 / 2.2)) > 2e-5)
+				bad++;
+		}
+	}
+	CHECK(bad == 0);
+	color_config_free(cfg);
+}
+
 static const char env_config[] =
 	"ocio_profile_version: 2\n"
 	"roles:\n"
@@ -492,5 +542,5 @@ static void test_version(void)
 TEST_MAIN("color",
 	T(test_bundled_source), T(test_srgb_curve), T(test_gamma22), T(test_round_trip),
 	T(test_channels), T(test_grey_many), T(test_names), T(test_unknown_space),
-	T(test_raw_is_passthrough), T(test_display), T(test_config_precedence),
+	T(test_raw_is_passthrough), T(test_display), T(test_threads), T(test_config_precedence),
 	T(test_config_errors), T(test_version))

@@ -648,16 +648,17 @@ static void test_max_pixels(void)
 		put_be32(buf + 29, crc32_png(buf + 12, 17));
 		CHECK(write_bytes(huge, buf, n) == 0);
 		error_clear(&err);
-		CHECK(image_read_info(huge, NULL, &info, &err) == -1);
+		CHECK(image_read_info(huge, &(struct image_read_options){ 0, 0 }, &info, &err) == -1);
 		CHECK(err.code == ERR_LIMIT);
 		CHECK(strstr(err.msg, huge) && strstr(err.msg, "100000x100000"));
 		error_clear(&err);
 		CHECK(image_read(huge, NULL, &img, &info, &err) == -1);
 		CHECK(err.code == ERR_LIMIT && img.data == NULL);
-		/* with the limit raised, the header is fine but the pixels are not there */
+		/* header only, no limit asked for: the size is reported */
 		error_clear(&err);
-		CHECK(image_read_info(huge, &(struct image_read_options){ 20000000000LL, 0 }, &info, &err) == 0);
+		CHECK_OK(image_read_info(huge, NULL, &info, &err), &err);
 		CHECK(info.width == 100000 && info.height == 100000);
+		CHECK_OK(image_read_info(huge, &(struct image_read_options){ 20000000000LL, 0 }, &info, &err), &err);
 	}
 	free(buf);
 	drop_scratch();
@@ -810,6 +811,20 @@ static void test_real_assets(void)
 	if (img.data)
 		CHECK_NEAR(gray_mean(&img), 0.3849, 0.002);
 	image_release(&img);
+
+	{
+		static const char *const maps[] = {
+			"water-bottle/original/glTF/PF_WaterBottle_MR_emissive.png",
+			"water-bottle/original/glTF/PF_WaterBottle_MR_normal.png",
+			"water-bottle/original/glTF/PF_WaterBottle_MR_occlusionRoughnessMetallic.png",
+		};
+		size_t i;
+		for (i = 0; i < sizeof(maps) / sizeof(maps[0]); i++) {
+			CHECK_OK(image_read_info(shared_data(maps[i]), NULL, &info, &err), &err);
+			CHECK(info.width == 2048 && info.height == 2048 && info.channels == 3);
+			CHECK(info.file_type == PIXEL_U8 && info.colorspace_tagged == 0);
+		}
+	}
 
 	path = shared_data("water-bottle/check_render.png");
 	CHECK_OK(image_read(path, NULL, &img, &info, &err), &err);

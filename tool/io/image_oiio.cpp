@@ -213,16 +213,18 @@ void fill_info(const OIIO::ImageInput &in, const OIIO::ImageSpec &spec, const pn
 	info->colorspace_tagged = tagged ? 1 : 0;
 }
 
-/* Opens for reading (values unassociated, as stored) and applies the size limit. */
-std::unique_ptr<OIIO::ImageInput> open_input(const char *path,
-					     const struct image_read_options *opt,
+/*
+ * Opens for reading (values unassociated, as stored) and applies the size
+ * limit (limit <= 0: none).
+ */
+std::unique_ptr<OIIO::ImageInput> open_input(const char *path, long long limit,
 					     struct error *err)
 {
 	OIIO::ImageSpec config;
-	long long limit = opt && opt->max_pixels > 0 ? opt->max_pixels : IMAGE_DEFAULT_MAX_PIXELS;
 
 	if (check_readable(path, err))
 		return nullptr;
+	OIIO::geterror();	/* drop any stale message of this thread */
 	config.attribute("oiio:UnassociatedAlpha", 1);
 	auto in = OIIO::ImageInput::open(path, &config);
 	if (!in) {
@@ -236,7 +238,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const char *path,
 			  path, spec.width, spec.height, spec.nchannels, spec.depth);
 		return nullptr;
 	}
-	if ((long long)spec.width * (long long)spec.height > limit) {
+	if (limit > 0 && (long long)spec.width * (long long)spec.height > limit) {
 		error_set(err, ERR_LIMIT,
 			  "'%s' is %dx%d pixels, above the limit of %lld pixels (--max-pixels)",
 			  path, spec.width, spec.height, limit);
@@ -245,10 +247,16 @@ std::unique_ptr<OIIO::ImageInput> open_input(const char *path,
 	return in;
 }
 
+long long read_limit(const struct image_read_options *opt)
+{
+	return opt && opt->max_pixels > 0 ? opt->max_pixels : IMAGE_DEFAULT_MAX_PIXELS;
+}
+
 int read_info_body(const char *path, const struct image_read_options *opt,
 		   struct image_info *info, struct error *err)
 {
-	auto in = open_input(path, opt, err);
+	/* image_io.h: the header alone is checked against a limit only when asked */
+	auto in = open_input(path, opt ? read_limit(opt) : 0, err);
 	png_layout png;
 
 	if (!in)
@@ -265,7 +273,7 @@ int read_body(const char *path, const struct image_read_options *opt,
 {
 	struct image_info local;
 	struct image out = { 0, 0, 0, nullptr };
-	auto in = open_input(path, opt, err);
+	auto in = open_input(path, read_limit(opt), err);
 	int nch;
 	bool ok;
 	std::string msg;
@@ -487,7 +495,7 @@ int write_body(const char *path, const struct image *img, const struct image_wri
 int read_meta_body(const char *path, const char *name, char *out, size_t outsize,
 		   struct error *err)
 {
-	auto in = open_input(path, nullptr, err);
+	auto in = open_input(path, 0, err);
 
 	if (!in)
 		return -1;
