@@ -206,16 +206,6 @@ static int validate(const struct mesh *m, const struct ao_options *opt, struct e
 	return 0;
 }
 
-static void copy_raster_stats(const struct uv_raster_stats *rs, struct ao_stats *st)
-{
-	st->covered_texels = rs->covered_texels;
-	st->raster.overlap_texels = rs->overlap_texels;
-	st->raster.outside_tris = rs->outside_tris;
-	st->raster.degenerate_uv_tris = rs->degenerate_uv_tris;
-	st->raster.degenerate_world_tris = rs->degenerate_world_tris;
-	st->raster.overlap_between_materials = rs->overlap_between_materials;
-}
-
 /* Every tile, in parallel; the order tiles are taken in does not matter. */
 static void trace_all_tiles(const struct bake_ctx *c, int threads)
 {
@@ -305,7 +295,8 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	uopt.tri_selected = opt->tri_selected;
 	if (texel_gbuffer_build(&gb, m, &uopt, err))
 		goto cleanup;
-	copy_raster_stats(&gb.raster.stats, &res->stats);
+	res->stats.raster = gb.raster.stats;
+	res->stats.covered_texels = gb.raster.stats.covered_texels;
 	if (!gb.raster.stats.covered_texels) {
 		error_set(err, ERR_FORMAT, "no triangle covers a texel (all degenerate or outside the UV square)");
 		goto cleanup;

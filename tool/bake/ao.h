@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/image.h"
 #include "core/mesh.h"
+#include "bake/uv_raster.h"
 
 enum ao_falloff { AO_FALLOFF_NONE = 0, AO_FALLOFF_LINEAR, AO_FALLOFF_SMOOTH };
 enum ao_backfaces { AO_BACKFACES_COUNT = 0, AO_BACKFACES_IGNORE };
@@ -41,10 +42,7 @@ struct ao_stats {
 	size_t rays;
 	double seconds;			/* trace time */
 	double mean_stderr;		/* mean per-texel standard error of the AO estimate */
-	struct {
-		size_t overlap_texels, outside_tris, degenerate_uv_tris, degenerate_world_tris;
-		int overlap_between_materials;
-	} raster;
+	struct uv_raster_stats raster;	/* overlaps, UVs outside [0,1], degenerate triangles */
 };
 
 struct ao_result {

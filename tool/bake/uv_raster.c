@@ -255,8 +255,11 @@ int uv_raster_build(const struct mesh *m, const struct uv_raster_options *opt,
 							key = -1.0f;
 							if (rk->inside_count == 0)
 								rk->material = mat;
-							else if (rk->material != mat)
+							else if (rk->material != mat && !r->stats.overlap_between_materials) {
 								r->stats.overlap_between_materials = 1;
+								r->stats.overlap_material_a = rk->material;
+								r->stats.overlap_material_b = mat;
+							}
 							if (rk->inside_count < 255)
 								rk->inside_count++;
 						} else {
@@ -282,14 +285,23 @@ int uv_raster_build(const struct mesh *m, const struct uv_raster_options *opt,
 		}
 	}
 
+	r->stats.overlap_x0 = w;
+	r->stats.overlap_y0 = h;
+	r->stats.overlap_x1 = r->stats.overlap_y1 = -1;
 	for (i = 0; i < (size_t)w * h; i++) {
-		int s, covered = 0, overlap = 0;
+		int s, covered = 0, overlap = 0, x = (int)(i % (size_t)w), y = (int)(i / (size_t)w);
 		for (s = 0; s < ss * ss; s++) {
 			covered |= r->samples[i * ss * ss + s].tri != UV_NO_TRI;
 			overlap |= rank[i * ss * ss + s].inside_count > 1;
 		}
 		r->stats.covered_texels += covered;
 		r->stats.overlap_texels += overlap;
+		if (overlap) {
+			r->stats.overlap_x0 = x < r->stats.overlap_x0 ? x : r->stats.overlap_x0;
+			r->stats.overlap_y0 = y < r->stats.overlap_y0 ? y : r->stats.overlap_y0;
+			r->stats.overlap_x1 = x > r->stats.overlap_x1 ? x : r->stats.overlap_x1;
+			r->stats.overlap_y1 = y > r->stats.overlap_y1 ? y : r->stats.overlap_y1;
+		}
 	}
 	ret = 0;
 cleanup:

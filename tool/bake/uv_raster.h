@@ -36,7 +36,8 @@ struct uv_sample {
 struct uv_raster_stats {
 	size_t covered_texels;
 	size_t overlap_texels;		/* texel centres inside two or more selected triangles */
-	size_t overlap_tri_pairs;	/* distinct (material a, material b) overlaps are in overlap_materials */
+	int overlap_x0, overlap_y0, overlap_x1, overlap_y1;	/* texel bounds of the overlap */
+	int32_t overlap_material_a, overlap_material_b;	/* a pair of materials that overlap, when they differ */
 	size_t outside_tris;		/* triangles with any UV outside [0, 1] */
 	size_t degenerate_uv_tris;	/* zero UV area: skipped */
 	size_t degenerate_world_tris;	/* zero world area: skipped */

@@ -265,17 +265,27 @@ static void show_progress(void *ctx, size_t done, size_t total)
 	fflush(stderr);
 }
 
+static const char *material_name(const struct mesh *m, int32_t i)
+{
+	return i >= 0 && i < m->nmaterials ? m->materials[i].name : "(none)";
+}
+
 static void warn_topology(const struct bake_args *a, const struct mesh *m, const struct ao_stats *st)
 {
 	const char *mesh = a->mesh_path;
 
 	if (st->raster.overlap_texels) {
-		if (st->raster.overlap_between_materials && !a->nmaterials)
-			cli_warning("'%s': UV islands of different materials overlap on %zu texels; bake each "
-				    "material to its own map with --material NAME", mesh, st->raster.overlap_texels);
+		const struct uv_raster_stats *r = &st->raster;
+		double pct = 100.0 * (double)r->overlap_texels / (double)st->covered_texels;
+		if (r->overlap_between_materials && !a->nmaterials)
+			cli_warning("'%s': UV islands of materials '%s' and '%s' overlap on %zu texels (%.2f%%); "
+				    "bake each material to its own map with --material NAME", mesh,
+				    material_name(m, r->overlap_material_a), material_name(m, r->overlap_material_b),
+				    r->overlap_texels, pct);
 		else
-			cli_warning("'%s': overlapping UV islands on %zu texels (mirrored or stacked UVs); "
-				    "the first triangle by index wins each texel", mesh, st->raster.overlap_texels);
+			cli_warning("'%s': overlapping UV islands on %zu texels (%.2f%%, within texels x %d-%d, "
+				    "y %d-%d); the lowest-numbered triangle wins each texel", mesh, r->overlap_texels,
+				    pct, r->overlap_x0, r->overlap_x1, r->overlap_y0, r->overlap_y1);
 	}
 	if (st->raster.outside_tris)
 		cli_warning("'%s': %zu triangles have UVs outside [0,1]; only their part inside the map is baked",
