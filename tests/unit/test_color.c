@@ -228,6 +228,35 @@ static void test_channels(void)
 	color_config_free(cfg);
 }
 
+/* Several full rows of 4096 pixels plus a remainder, with 4 channels (alpha kept). */
+static void test_rgba_many(void)
+{
+	struct color_config *cfg = load_bundled();
+	struct error err = ERROR_INIT;
+	size_t i, n = 3 * 4096 + 77;
+	float *px = malloc(n * 4 * sizeof(float));
+	int bad = 0;
+
+	if (!cfg || !px) {
+		CHECK(cfg != NULL && px != NULL);
+		free(px);
+		color_config_free(cfg);
+		return;
+	}
+	for (i = 0; i < n * 4; i++)
+		px[i] = (float)(i % 1000) / 999.0f;
+	CHECK_OK(color_convert(cfg, "sRGB", "linear", px, n, 4, &err), &err);
+	for (i = 0; i < n * 4; i++) {
+		double v = (double)(i % 1000) / 999.0;
+		double want = i % 4 == 3 ? v : srgb_decode(v);
+		if (fabs(px[i] - want) > 1e-5)
+			bad++;
+	}
+	CHECK(bad == 0);
+	free(px);
+	color_config_free(cfg);
+}
+
 /* More grey pixels than one scratch chunk (4096), so the chunk loop is exercised. */
 static void test_grey_many(void)
 {
@@ -541,6 +570,6 @@ static void test_version(void)
 
 TEST_MAIN("color",
 	T(test_bundled_source), T(test_srgb_curve), T(test_gamma22), T(test_round_trip),
-	T(test_channels), T(test_grey_many), T(test_names), T(test_unknown_space),
+	T(test_channels), T(test_grey_many), T(test_rgba_many), T(test_names), T(test_unknown_space),
 	T(test_raw_is_passthrough), T(test_display), T(test_threads), T(test_config_precedence),
 	T(test_config_errors), T(test_version))

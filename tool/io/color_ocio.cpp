@@ -41,7 +41,8 @@ struct color_config {
 
 namespace {
 
-/* Pixels per apply() call for grey scratch conversions. */
+/* Pixels per row handed to OpenColorIO, and per grey scratch conversion. */
+const size_t row_pixels = 4096;
 const size_t grey_chunk_pixels = 4096;
 
 int check_config_readable(const char *path, struct error *err)
@@ -129,11 +130,21 @@ void apply_processor(const OCIO::ConstProcessorRcPtr &proc, float *pixels, size_
 		return;
 	OCIO::ConstCPUProcessorRcPtr cpu = proc->getDefaultCPUProcessor();
 	if (channels >= 3) {
+		/* rows of row_pixels keep OpenColorIO's per-row scratch small */
 		const ptrdiff_t fsize = (ptrdiff_t)sizeof(float);
-		OCIO::PackedImageDesc desc(pixels, (long)npixels, 1, 3, OCIO::BIT_DEPTH_F32,
-					   fsize, fsize * channels,
-					   fsize * channels * (ptrdiff_t)npixels);
-		cpu->apply(desc);
+		size_t rows = npixels / row_pixels, rest = npixels % row_pixels;
+		if (rows) {
+			OCIO::PackedImageDesc desc(pixels, (long)row_pixels, (long)rows, 3,
+						   OCIO::BIT_DEPTH_F32, fsize, fsize * channels,
+						   fsize * channels * (ptrdiff_t)row_pixels);
+			cpu->apply(desc);
+		}
+		if (rest) {
+			OCIO::PackedImageDesc desc(pixels + rows * row_pixels * (size_t)channels,
+						   (long)rest, 1, 3, OCIO::BIT_DEPTH_F32, fsize,
+						   fsize * channels, fsize * channels * (ptrdiff_t)rest);
+			cpu->apply(desc);
+		}
 		return;
 	}
 	std::vector<float> scratch(grey_chunk_pixels * 3);
