@@ -27,7 +27,8 @@ struct finding {
 	double threshold;	/* the rule's limit it was compared with */
 	char message[512];	/* "12.4% of texels below linear 0.0126 (limit 5%)" */
 	int has_region;		/* where in the image: pixel bounding box */
-	int x0, y0, x1, y1;
+	int x0, y0, x1, y1;	/* inclusive corners, row 0 on top */
+	char rule[160];		/* where the threshold came from: "rule diffuse, default.rules:18"; "" = builtin */
 };
 
 #define HISTOGRAM_BINS 64
@@ -49,9 +50,17 @@ struct check_measurements {
 	double effective_resolution;	/* fraction of nominal resolution carrying detail, 0..1 */
 	int has_normal_detail;
 	double normal_detail_strength;	/* RMS slope of the normal map's high band */
+	int has_normal_map;		/* a normal map's decode statistics */
+	double normal_mean_length;	/* mean |2v - 1| */
+	double normal_off_length_fraction;	/* texels whose length is off 1 by more than the tolerance */
+	double normal_negative_blue_fraction;	/* texels with z < 0 */
 	double coverage;		/* fraction of texels that matter (alpha or UV) */
 	double histogram[HISTOGRAM_BINS];	/* fractions, sum 1 */
 	int has_histogram;
+	double mean_luminance;		/* linear, over the texels that matter (with the percentiles) */
+	int has_cast;			/* --cast: this map is an asset's skin/face diffuse */
+	double cast_albedo, cast_ao;	/* mean linear albedo luminance, mean AO over covered texels */
+	double cast_direct, cast_ambient;	/* luminance of albedo*E_sun*max(N.L,0), albedo*AO*E_ambient */
 };
 
 struct check_file {
@@ -59,6 +68,7 @@ struct check_file {
 	char role[32];			/* "diffuse", "normal", "ao", ... or "" */
 	char asset[4096];		/* the .asset it came from, or "" */
 	char material[128];
+	char material_role[16];		/* "face", "skin", ... or "" */
 	int width, height, channels, bits;
 	char colorspace[64];		/* the colour space the check decoded it from */
 	struct check_measurements m;
@@ -87,6 +97,7 @@ struct check_run {
 	int ncast;
 	char rules_source[4096];	/* rule file or directory in use */
 	char color_config[4096];	/* OCIO config in use */
+	char rig[4096];			/* light rig of the cast comparison, or "" */
 	int errors, warnings, tool_errors;
 };
 

@@ -1,0 +1,138 @@
+/*
+ * check_baked_ao.c - AO multiplied into a diffuse map (Secret #4).
+ *
+ * If an artist multiplied AO in, diffuse = albedo * AO^k per texel, so the
+ * slope of log luminance against log AO over covered texels estimates k
+ * (measure_baked_ao, a robust fit): k ~ 1 AO was multiplied in, k ~ 0
+ * clean.  The AO comes from the asset's AO map or --ao (resampled to the
+ * diffuse map's size), else from a quick internal bake of the mesh.  With
+ * neither, the check says "not measured" and never guesses.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "bake/ao.h"
+#include "check/checks.h"
+#include "check/measure.h"
+#include "core/resample.h"
+
+/* Reads the companion AO map into a w x h plane. */
+static int read_ao_map(struct map_state *s, float **plane, struct error *err)
+{
+	const struct check_companion *ao = &s->in->ao;
+	struct image_read_options opt = { 0 };
+	struct image img = { 0 };
+	struct image_info info;
+	float *one = NULL;
+	size_t i, n;
+	int c, rc = -1;
+
+	opt.max_pixels = s->in->max_pixels;
+	if (image_read(ao->path, &opt, &img, &info, err))
+		return -1;
+	c = ao->channel >= 0 ? ao->channel : 0;
+	if (c >= img.channels) {
+		error_set(err, ERR_FORMAT, "AO map '%s' has %d channel%s, no '%c' channel", ao->display,
+			  img.channels, img.channels == 1 ? "" : "s", "rgba"[c]);
+		goto cleanup;
+	}
+	n = (size_t)img.width * (size_t)img.height;
+	one = malloc(n * sizeof(float));
+	*plane = malloc((size_t)s->w * (size_t)s->h * sizeof(float));
+	if (!one || !*plane) {
+		error_set(err, ERR_NOMEM, "'%s': out of memory", ao->display);
+		goto cleanup;
+	}
+	for (i = 0; i < n; i++)
+		one[i] = img.data[i * (size_t)img.channels + (size_t)c];
+	/* AO is data (linear); decode only when the asset names a colour space */
+	if (ao->colorspace && *ao->colorspace && !color_space_is_data(s->in->color, ao->colorspace)) {
+		if (!color_space_known(s->in->color, ao->colorspace)) {
+			error_set(err, ERR_NOTFOUND, "AO map '%s': unknown colour space '%s'", ao->display,
+				  ao->colorspace);
+			goto cleanup;
+		}
+		if (color_convert(s->in->color, ao->colorspace, color_linear_space(s->in->color),
+				  one, n, 1, err))
+			goto cleanup;
+	}
+	if (resample_plane(one, img.width, img.height, *plane, s->w, s->h, RESAMPLE_BILINEAR, err))
+		goto cleanup;
+	rc = 0;
+cleanup:
+	if (rc) {
+		free(*plane);
+		*plane = NULL;
+	}
+	free(one);
+	image_release(&img);
+	return rc;
+}
+
+static int quick_bake(struct map_state *s, float **plane, struct error *err)
+{
+	const struct rule_values *v = s->in->rules;
+	int size = (int)rule_get(v, P_BAKED_AO_BAKE_SIZE);
+	struct ao_options opt;
+	struct ao_result res;
+	int rc = -1;
+
+	memset(&opt, 0, sizeof(opt));
+	memset(&res, 0, sizeof(res));
+	opt.width = s->w < size ? s->w : size;
+	opt.height = (int)((long long)s->h * opt.width / s->w);
+	if (opt.height < 1)
+		opt.height = 1;
+	opt.samples = (int)rule_get(v, P_BAKED_AO_BAKE_SAMPLES);
+	opt.supersample = 1;
+	opt.margin = 4;
+	opt.seed = 1;
+	opt.threads = s->in->threads;
+	opt.tri_selected = s->in->tri_selected;
+	if (ao_bake(s->in->mesh, &opt, &res, err))
+		goto cleanup;
+	*plane = malloc((size_t)s->w * (size_t)s->h * sizeof(float));
+	if (!*plane) {
+		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+		goto cleanup;
+	}
+	if (resample_plane(res.ao.data, res.ao.width, res.ao.height, *plane, s->w, s->h,
+			   RESAMPLE_BILINEAR, err)) {
+		free(*plane);
+		*plane = NULL;
+		goto cleanup;
+	}
+	rc = 0;
+cleanup:
+	ao_result_release(&res);
+	return rc;
+}
+
+int check_ao_plane(struct map_state *s, struct error *err)
+{
+	const struct check_input *in = s->in;
+	struct error aoerr = ERROR_INIT;
+
+	if (s->ao || s->ao_error[0])
+		return 0;
+	if (in->ao.path) {
+		if (read_ao_map(s, &s->ao, &aoerr)) {
+			/* --ao is this run's own input; an asset's AO map is reported as its own file */
+			if (in->ao.source && !strcmp(in->ao.source, "--ao"))
+				return error_set(err, aoerr.code, "%s (--ao)", aoerr.msg);
+			snprintf(s->ao_error, sizeof(s->ao_error), "%s", aoerr.msg);
+			return 0;
+		}
+		snprintf(s->ao_source, sizeof(s->ao_source), "%s", in->ao.source ? in->ao.source : "ao map");
+		return 0;
+	}
+	if (in->mesh && in->mesh->corner_uvs && rule_get(in->rules, P_BAKED_AO_QUICK_BAKE) > 0) {
+		if (quick_bake(s, &s->ao, err))
+			return -1;
+		snprintf(s->ao_source, sizeof(s->ao_source), "quick bake");
+		return 0;
+	}
+	snprintf(s->ao_error, sizeof(s->ao_error), "no AO map and no mesh (give --ao FILE, --mesh FILE or an .asset)");
+	return 0;
+}

@@ -1,0 +1,50 @@
+/*
+ * check_darkness.c - unlightable texels: the fraction of the texels that
+ * matter whose linear luminance is below the rule's level.  The talk's
+ * example: (35/255)^2.2 = 0.0126 gets 25x less ambient light than
+ * (151/255)^2.2 = 0.315, so a shadow side painted that dark stays black.
+ */
+#include <math.h>
+#include "check/checks.h"
+
+int check_darkness(struct map_state *s, struct error *err)
+{
+	struct check_measurements *m = &s->out->m;
+	double level = rule_get(s->in->rules, P_DARKNESS_LEVEL);
+	double limit = rule_get(s->in->rules, P_DARKNESS_MAX_FRACTION);
+	size_t i, n = (size_t)s->w * (size_t)s->h, dark = 0, counted = 0;
+	struct bbox box;
+	struct finding *f;
+
+	if (!s->is_color || !s->lum || isnan(level))
+		return 0;
+	for (i = 0; i < n; i++) {
+		if (!s->mask[i] || !isfinite(s->lum[i]))
+			continue;
+		counted++;
+		dark += s->lum[i] < level;
+	}
+	if (!counted)
+		return 0;
+	m->has_dark = 1;
+	m->dark_level = level;
+	m->dark_fraction = (double)dark / (double)counted;
+	if (isnan(limit) || m->dark_fraction <= limit)
+		return 0;
+	f = check_report(s, "darkness", P_DARKNESS_MAX_FRACTION, m->dark_fraction, limit, err,
+			 "%.1f%% of texels are below linear %.4g (limit %.1f%%): they get %.0fx less ambient light than mid-grey 0.315",
+			 100.0 * m->dark_fraction, level, 100.0 * limit, 0.315 / level);
+	if (!f)
+		return err->code ? -1 : 0;
+	bbox_init(&box);
+	for (i = 0; i < n; i++) {
+		if (s->mask[i] && s->lum[i] < level) {
+			int x = (int)(i % (size_t)s->w), y = (int)(i / (size_t)s->w);
+
+			bbox_add(&box, x, y);
+			check_heat(s, x, y, 1.0f);
+		}
+	}
+	check_region(f, &box);
+	return 0;
+}

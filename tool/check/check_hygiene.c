@@ -1,0 +1,132 @@
+/*
+ * check_hygiene.c - file facts every map should get right, on the values
+ * as stored: dimensions, bit depth, channels, alpha use, NaN/Inf, and
+ * whether the file says which colour space it is in.
+ */
+#include <math.h>
+#include <stdio.h>
+#include "check/checks.h"
+
+static int is_power_of_two(int v)
+{
+	return v > 0 && (v & (v - 1)) == 0;
+}
+
+static int next_power_of_two(int v)
+{
+	int p = 1;
+
+	while (p < v && p < (1 << 30))
+		p <<= 1;
+	return p;
+}
+
+static int check_dimensions(struct map_state *s, struct error *err)
+{
+	const struct rule_values *v = s->in->rules;
+	double max_size = rule_get(v, P_HYGIENE_MAX_SIZE);
+	int big = s->w > s->h ? s->w : s->h;
+
+	if (rule_get(v, P_HYGIENE_POWER_OF_TWO) > 0 && (!is_power_of_two(s->w) || !is_power_of_two(s->h))) {
+		int bad = is_power_of_two(s->w) ? s->h : s->w;
+
+		if (!check_report(s, "hygiene.power_of_two", P_HYGIENE_POWER_OF_TWO, bad,
+				  next_power_of_two(bad), err,
+				  "%dx%d is not a power of two in both dimensions (mip chains and block compression want 2^n; next is %d)",
+				  s->w, s->h, next_power_of_two(bad)) && err->code)
+			return -1;
+	}
+	if (!isnan(max_size) && big > max_size &&
+	    !check_report(s, "hygiene.size", P_HYGIENE_MAX_SIZE, big, max_size, err,
+			  "%dx%d is larger than %.0f texels on a side", s->w, s->h, max_size) && err->code)
+		return -1;
+	return 0;
+}
+
+static int check_storage(struct map_state *s, struct error *err)
+{
+	const struct rule_values *v = s->in->rules;
+	double min_bits = rule_get(v, P_HYGIENE_MIN_BITS);
+	double allowed = rule_get(v, P_HYGIENE_CHANNELS);
+	int c = s->info.channels;
+
+	if (!isnan(min_bits) && s->info.bits_per_sample < min_bits &&
+	    !check_report(s, "hygiene.bits", P_HYGIENE_MIN_BITS, s->info.bits_per_sample, min_bits,
+			  err, "%d bits per sample, the rule wants at least %.0f",
+			  s->info.bits_per_sample, min_bits) && err->code)
+		return -1;
+	if (!isnan(allowed) && (c < 1 || c > 4 || !((unsigned)allowed & (1u << (c - 1))))) {
+		char list[16] = "";
+		int k, n = 0;
+
+		for (k = 0; k < 4; k++)
+			if ((unsigned)allowed & (1u << k))
+				n += snprintf(list + n, sizeof(list) - (size_t)n, "%s%d", n ? " or " : "", k + 1);
+		if (!check_report(s, "hygiene.channels", P_HYGIENE_CHANNELS, c, allowed, err,
+				  "%d channel%s, the rule allows %s", c, c == 1 ? "" : "s", list) &&
+		    err->code)
+			return -1;
+	}
+	return 0;
+}
+
+static int check_values(struct map_state *s, struct error *err)
+{
+	const struct rule_values *v = s->in->rules;
+	size_t i, n = (size_t)s->w * (size_t)s->h, nonfinite = 0;
+	int c = s->img.channels, k;
+	int a = s->in->channel < 0 && s->info.alpha_channel >= 0 && s->info.alpha_channel < c
+		? s->info.alpha_channel : -1;
+	float amin = INFINITY, amax = -INFINITY;
+	struct bbox box;
+	struct finding *f;
+
+	bbox_init(&box);
+	for (i = 0; i < n; i++) {
+		const float *p = s->img.data + i * (size_t)c;
+		int bad = 0;
+
+		for (k = 0; k < c; k++)
+			bad |= !isfinite(p[k]);
+		if (bad) {
+			nonfinite++;
+			bbox_add(&box, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w));
+			check_heat(s, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w), 1.0f);
+		}
+		if (a >= 0 && isfinite(p[a])) {
+			amin = p[a] < amin ? p[a] : amin;
+			amax = p[a] > amax ? p[a] : amax;
+		}
+	}
+	if (nonfinite && rule_get(v, P_HYGIENE_NONFINITE) > 0) {
+		f = check_report(s, "hygiene.nonfinite", P_HYGIENE_NONFINITE, (double)nonfinite, 0, err,
+				 "%zu texel%s NaN or Inf (%.4f%% of the map)", nonfinite,
+				 nonfinite == 1 ? " is" : "s are", 100.0 * (double)nonfinite / (double)n);
+		if (!f && err->code)
+			return -1;
+		check_region(f, &box);
+	}
+	if (a >= 0 && rule_get(v, P_HYGIENE_UNUSED_ALPHA) > 0 && amin >= 0.999f &&
+	    !check_report(s, "hygiene.alpha", P_HYGIENE_UNUSED_ALPHA, amin, 0.999, err,
+			  "the alpha channel is opaque everywhere (min %.3f): drop it, it costs %d%% of the map's memory",
+			  amin, 100 / c) && err->code)
+		return -1;
+	if (a >= 0 && rule_get(v, P_HYGIENE_UNUSED_ALPHA) > 0 && amax <= 0.001f &&
+	    !check_report(s, "hygiene.alpha", P_HYGIENE_UNUSED_ALPHA, amax, 0.001, err,
+			  "the alpha channel is 0 everywhere: the map is invisible where alpha is used") &&
+	    err->code)
+		return -1;
+	return 0;
+}
+
+int check_hygiene(struct map_state *s, struct error *err)
+{
+	if (check_dimensions(s, err) || check_storage(s, err) || check_values(s, err))
+		return -1;
+	if (rule_get(s->in->rules, P_HYGIENE_COLORSPACE_TAG) > 0 && !s->info.colorspace_tagged &&
+	    !check_report(s, "hygiene.colorspace_tag", P_HYGIENE_COLORSPACE_TAG, 0, 1, err,
+			  "no colour space tag in the file (readers will assume %s)",
+			  s->info.colorspace[0] ? s->info.colorspace : "sRGB") && err->code)
+		return -1;
+	return 0;
+}

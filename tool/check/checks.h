@@ -1,0 +1,134 @@
+/*
+ * checks.h - the check stage: one map in, one struct check_file out.
+ *
+ *   read (limit first) -> hygiene -> decode (colour: OCIO to linear, data:
+ *   as stored) -> texels that matter (alpha, or UV coverage) -> AO plane
+ *   when a check needs it -> the checks of the table, each enabled by the
+ *   file's rules -> thumbnail and heat map.
+ *
+ * check_map() fills only the check_file it is given and shares nothing
+ * writable, so the CLI runs it for many files in parallel; the order of the
+ * findings inside a file is the table's order, whatever the threads.
+ */
+#ifndef LT_CHECKS_H
+#define LT_CHECKS_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include "check/report.h"
+#include "core/error.h"
+#include "core/image.h"
+#include "core/mesh.h"
+#include "io/color.h"
+#include "io/image_io.h"
+#include "io/rig.h"
+#include "io/rules.h"
+
+/* A map the current map is checked against (its AO, for pairing and baked_ao). */
+struct check_companion {
+	const char *path;		/* file to read; NULL = none */
+	const char *display;		/* name for messages */
+	int channel;			/* packed map channel, -1 = first */
+	const char *colorspace;		/* "" or NULL = as stored (AO is data) */
+	const char *source;		/* "asset ao map", "--ao" */
+};
+
+struct check_input {
+	const char *path;		/* the file to read (a staged blob's temp file) */
+	const char *display;		/* the name reports use */
+	const char *map_role;		/* "diffuse", "normal", ... or "" */
+	const char *material_role;	/* "face", ... or "" */
+	const struct rule_values *rules;
+	const struct color_config *color;
+	const char *colorspace;		/* forced decode space (--colorspace, asset MAP.colorspace); NULL = rules/tag */
+	const char *colorspace_from;	/* where it came from, for errors ("--colorspace", "drake.asset:7") */
+	int channel;			/* packed map: use this channel only; -1 = all */
+	long long max_pixels;
+	const struct mesh *mesh;	/* NULL when no mesh is known */
+	const uint8_t *tri_selected;	/* triangles of the map's material(s); NULL = all */
+	struct check_companion ao;	/* the AO map, or path NULL */
+	const struct rig *rig;		/* non-NULL: measure this map for the cast comparison */
+	int threads;			/* for the quick bake: 0 = all */
+};
+
+/*
+ * The state of one map while its checks run.  Planes are w * h, row 0 on
+ * top.  Colour maps carry linear RGB in img and luminance in lum; data maps
+ * (normal, ao, mask) carry the values as stored.
+ */
+struct map_state {
+	const struct check_input *in;
+	struct check_file *out;
+	struct image_info info;
+	struct image img;
+	int w, h;
+	int is_color;			/* decoded to linear through OCIO */
+	int alpha_used;			/* alpha present and not all opaque */
+	float *lum;			/* linear luminance (colour maps) or channel mean (data) */
+	uint8_t *mask;			/* texels that matter */
+	size_t nmask;
+	uint8_t *coverage;		/* UV coverage from the mesh, or NULL */
+	float *ao;			/* AO at w x h, or NULL (check_ao_plane) */
+	char ao_source[32];
+	char ao_error[1024];		/* why there is no AO plane */
+	float *normals;			/* decoded normal map, 3 * w * h, or NULL */
+	float *heat;			/* thumbnail-size sums of flagged texels */
+	int tw, th;			/* thumbnail size */
+};
+
+/* The checks, in report order. */
+struct check_def {
+	const char *name;
+	int (*run)(struct map_state *s, struct error *err);
+};
+extern const struct check_def check_table[];
+extern const int check_count;
+
+int check_map(const struct check_input *in, struct check_file *out, struct error *err);
+
+/* Helpers the check_*.c files share (checks.c). */
+int check_enabled(const struct rule_values *v, const char *check);
+/*
+ * Adds a finding named 'name' with the severity its rules give, unless that
+ * severity is off; 'limit' names the parameter whose origin is recorded.
+ * Returns the finding, NULL when off or out of memory (err set for the latter).
+ */
+struct finding *check_report(struct map_state *s, const char *name, enum rule_param limit,
+			     double value, double threshold, struct error *err,
+			     const char *fmt, ...) __attribute__((format(printf, 7, 8)));
+/* Marks texel (x, y) in the heat map. */
+void check_heat(struct map_state *s, int x, int y, float weight);
+/* A bounding box grown texel by texel; empty when x0 > x1. */
+struct bbox { int x0, y0, x1, y1; };
+static inline void bbox_init(struct bbox *b) { b->x0 = b->y0 = 1 << 30; b->x1 = b->y1 = -1; }
+static inline void bbox_add(struct bbox *b, int x, int y)
+{
+	if (x < b->x0) b->x0 = x;
+	if (x > b->x1) b->x1 = x;
+	if (y < b->y0) b->y0 = y;
+	if (y > b->y1) b->y1 = y;
+}
+/* Sets the finding's region (f may be NULL; an empty box sets nothing). */
+void check_region(struct finding *f, const struct bbox *b);
+
+/* The AO plane at the map's size: the companion map, else a quick bake. */
+int check_ao_plane(struct map_state *s, struct error *err);
+
+int check_hygiene(struct map_state *s, struct error *err);
+int check_histogram(struct map_state *s, struct error *err);
+int check_darkness(struct map_state *s, struct error *err);
+int check_normal_map(struct map_state *s, struct error *err);
+int check_baked_ao(struct map_state *s, struct error *err);
+int check_sharpness(struct map_state *s, struct error *err);
+int check_pairing(struct map_state *s, struct error *err);
+/* Per map: the cast measurements (has_cast); needs the rig and a mesh. */
+int check_cast_measure(struct map_state *s, struct error *err);
+/*
+ * Per run: compares the cast rows' direct and ambient against the cast
+ * median, fills verdicts and adds a "consistency" finding to each outlier's
+ * file.  rows[i].asset names the asset, files[i] its diffuse map's entry.
+ */
+int check_consistency(struct cast_row *rows, struct check_file **files, int n,
+		      const struct rule_values *const *rules, struct error *err);
+
+#endif

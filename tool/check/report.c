@@ -1,0 +1,84 @@
+/*
+ * report.c - growing the check run's arrays; the writers live in tool/cli.
+ *
+ * Findings and file entries are appended in the order the caller produces
+ * them, so a report reads the same for any thread count as long as each
+ * file's checks run in one thread (cmd_check fills one entry per file).
+ */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "check/report.h"
+
+const char *severity_name(enum severity s)
+{
+	switch (s) {
+	case SEV_OFF: return "off";
+	case SEV_INFO: return "info";
+	case SEV_WARNING: return "warning";
+	case SEV_ERROR: return "error";
+	}
+	return "unknown";
+}
+
+struct finding *check_file_add_finding(struct check_file *f, const char *check,
+				       enum severity sev, double value, double threshold,
+				       const char *fmt, ...)
+{
+	struct finding *fi;
+	va_list ap;
+
+	if (f->nfindings == f->capfindings) {
+		int cap = f->capfindings ? 2 * f->capfindings : 8;
+		struct finding *grown = realloc(f->findings, (size_t)cap * sizeof(*grown));
+		if (!grown)
+			return NULL;
+		f->findings = grown;
+		f->capfindings = cap;
+	}
+	fi = &f->findings[f->nfindings++];
+	memset(fi, 0, sizeof(*fi));
+	snprintf(fi->check, sizeof(fi->check), "%s", check);
+	fi->severity = sev;
+	fi->value = value;
+	fi->threshold = threshold;
+	va_start(ap, fmt);
+	vsnprintf(fi->message, sizeof(fi->message), fmt, ap);
+	va_end(ap);
+	return fi;
+}
+
+struct check_file *check_run_add_file(struct check_run *run, const char *path)
+{
+	struct check_file *f;
+
+	if (run->nfiles == run->capfiles) {
+		int cap = run->capfiles ? 2 * run->capfiles : 16;
+		struct check_file *grown = realloc(run->files, (size_t)cap * sizeof(*grown));
+		if (!grown)
+			return NULL;
+		run->files = grown;
+		run->capfiles = cap;
+	}
+	f = &run->files[run->nfiles++];
+	memset(f, 0, sizeof(*f));
+	snprintf(f->path, sizeof(f->path), "%s", path);
+	return f;
+}
+
+void check_run_release(struct check_run *run)
+{
+	int i;
+
+	if (!run)
+		return;
+	for (i = 0; i < run->nfiles; i++) {
+		free(run->files[i].findings);
+		image_release(&run->files[i].thumbnail);
+		image_release(&run->files[i].heatmap);
+	}
+	free(run->files);
+	free(run->cast);
+	memset(run, 0, sizeof(*run));
+}

@@ -1,0 +1,190 @@
+/*
+ * report_json.c - --format json through cJSON.  The schema is documented
+ * in docs/check.md; a number that was not measured is null, never a guess.
+ */
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli/reports.h"
+
+/* Numbers that are NaN or infinite become null (JSON has neither). */
+static int add_number(cJSON *o, const char *key, double v)
+{
+	return (isfinite(v) ? cJSON_AddNumberToObject(o, key, v) : cJSON_AddNullToObject(o, key)) != NULL;
+}
+
+static int add_measured(cJSON *o, const char *key, int has, double v)
+{
+	return has ? add_number(o, key, v) : cJSON_AddNullToObject(o, key) != NULL;
+}
+
+static int add_string_or_null(cJSON *o, const char *key, const char *s)
+{
+	return (s && *s ? cJSON_AddStringToObject(o, key, s) : cJSON_AddNullToObject(o, key)) != NULL;
+}
+
+static int add_measurements(cJSON *file, const struct check_measurements *m)
+{
+	cJSON *o = cJSON_AddObjectToObject(file, "measurements"), *p, *hist, *bins;
+	int ok = o != NULL, i;
+
+	if (!ok)
+		return 0;
+	if (m->has_percentiles) {
+		ok = (p = cJSON_AddObjectToObject(o, "linear_percentiles")) != NULL &&
+		     add_number(p, "p1", m->p1) && add_number(p, "p5", m->p5) &&
+		     add_number(p, "p50", m->p50) && add_number(p, "p95", m->p95) &&
+		     add_number(p, "p99", m->p99);
+	} else {
+		ok = cJSON_AddNullToObject(o, "linear_percentiles") != NULL;
+	}
+	ok = ok && add_measured(o, "dynamic_range", m->has_percentiles, m->dynamic_range) &&
+	     add_measured(o, "mean_luminance", m->has_percentiles, m->mean_luminance) &&
+	     add_measured(o, "dark_fraction", m->has_dark, m->dark_fraction) &&
+	     add_measured(o, "dark_level", m->has_dark, m->dark_level) &&
+	     add_measured(o, "baked_ao_k", m->has_baked_ao, m->baked_ao_k) &&
+	     add_measured(o, "baked_ao_k_low", m->has_baked_ao, m->baked_ao_k_low) &&
+	     add_measured(o, "baked_ao_k_high", m->has_baked_ao, m->baked_ao_k_high) &&
+	     add_measured(o, "baked_ao_r", m->has_baked_ao, m->baked_ao_r) &&
+	     add_string_or_null(o, "baked_ao_source", m->has_baked_ao ? m->baked_ao_source : NULL) &&
+	     add_measured(o, "effective_resolution", m->has_effective_resolution,
+			  m->effective_resolution) &&
+	     add_measured(o, "normal_detail_strength", m->has_normal_detail,
+			  m->normal_detail_strength) &&
+	     add_measured(o, "normal_mean_length", m->has_normal_map, m->normal_mean_length) &&
+	     add_measured(o, "normal_off_length_fraction", m->has_normal_map,
+			  m->normal_off_length_fraction) &&
+	     add_measured(o, "normal_negative_blue_fraction", m->has_normal_map,
+			  m->normal_negative_blue_fraction) &&
+	     add_number(o, "coverage", m->coverage);
+	if (ok && m->has_cast) {
+		ok = (p = cJSON_AddObjectToObject(o, "cast")) != NULL &&
+		     add_number(p, "albedo", m->cast_albedo) && add_number(p, "ao", m->cast_ao) &&
+		     add_number(p, "direct", m->cast_direct) && add_number(p, "ambient", m->cast_ambient);
+	} else if (ok) {
+		ok = cJSON_AddNullToObject(o, "cast") != NULL;
+	}
+	if (!ok)
+		return 0;
+	if (!m->has_histogram)
+		return cJSON_AddNullToObject(o, "histogram") != NULL;
+	if (!(hist = cJSON_AddObjectToObject(o, "histogram")) ||
+	    !add_number(hist, "log2_min", HISTOGRAM_LOG2_MIN) ||
+	    !add_number(hist, "log2_max", HISTOGRAM_LOG2_MAX) ||
+	    !(bins = cJSON_AddArrayToObject(hist, "fractions")))
+		return 0;
+	for (i = 0; i < HISTOGRAM_BINS; i++) {
+		cJSON *n = cJSON_CreateNumber(m->histogram[i]);
+		if (!n || !cJSON_AddItemToArray(bins, n)) {
+			cJSON_Delete(n);
+			return 0;
+		}
+	}
+	return 1;
+}
+
+static int add_finding(cJSON *arr, const struct finding *fd)
+{
+	cJSON *o = cJSON_CreateObject(), *r;
+
+	if (!o || !cJSON_AddItemToArray(arr, o)) {
+		cJSON_Delete(o);
+		return 0;
+	}
+	if (!cJSON_AddStringToObject(o, "check", fd->check) ||
+	    !cJSON_AddStringToObject(o, "severity", severity_name(fd->severity)) ||
+	    !add_number(o, "value", fd->value) || !add_number(o, "threshold", fd->threshold) ||
+	    !cJSON_AddStringToObject(o, "message", fd->message) ||
+	    !add_string_or_null(o, "rule", fd->rule))
+		return 0;
+	if (!fd->has_region)
+		return cJSON_AddNullToObject(o, "region") != NULL;
+	return (r = cJSON_AddObjectToObject(o, "region")) && add_number(r, "x0", fd->x0) &&
+	       add_number(r, "y0", fd->y0) && add_number(r, "x1", fd->x1) && add_number(r, "y1", fd->y1);
+}
+
+static int add_file(cJSON *arr, const struct check_file *cf)
+{
+	cJSON *o = cJSON_CreateObject(), *fa;
+	int k;
+
+	if (!o || !cJSON_AddItemToArray(arr, o)) {
+		cJSON_Delete(o);
+		return 0;
+	}
+	if (!cJSON_AddStringToObject(o, "path", cf->path) || !add_string_or_null(o, "role", cf->role) ||
+	    !add_string_or_null(o, "material_role", cf->material_role) ||
+	    !add_string_or_null(o, "asset", cf->asset) || !add_string_or_null(o, "material", cf->material) ||
+	    !add_string_or_null(o, "error", cf->tool_error ? cf->error : NULL))
+		return 0;
+	if (cf->width > 0 && (!add_number(o, "width", cf->width) || !add_number(o, "height", cf->height) ||
+			      !add_number(o, "channels", cf->channels) || !add_number(o, "bits", cf->bits) ||
+			      !add_string_or_null(o, "colorspace", cf->colorspace)))
+		return 0;
+	if (!add_measurements(o, &cf->m) || !(fa = cJSON_AddArrayToObject(o, "findings")))
+		return 0;
+	for (k = 0; k < cf->nfindings; k++)
+		if (!add_finding(fa, &cf->findings[k]))
+			return 0;
+	return 1;
+}
+
+static int add_cast(cJSON *root, const struct check_run *run)
+{
+	cJSON *arr = cJSON_AddArrayToObject(root, "cast");
+	int i;
+
+	if (!arr)
+		return 0;
+	for (i = 0; i < run->ncast; i++) {
+		const struct cast_row *r = &run->cast[i];
+		cJSON *o = cJSON_CreateObject();
+
+		if (!o || !cJSON_AddItemToArray(arr, o)) {
+			cJSON_Delete(o);
+			return 0;
+		}
+		if (!cJSON_AddStringToObject(o, "asset", r->asset) ||
+		    !add_number(o, "mean_albedo", r->mean_albedo) || !add_number(o, "mean_ao", r->mean_ao) ||
+		    !add_number(o, "direct", r->direct) || !add_number(o, "ambient", r->ambient) ||
+		    !add_number(o, "direct_ratio", r->direct_ratio) ||
+		    !add_number(o, "ambient_ratio", r->ambient_ratio) ||
+		    !add_string_or_null(o, "verdict", r->verdict) ||
+		    !cJSON_AddStringToObject(o, "severity", severity_name(r->severity)))
+			return 0;
+	}
+	return 1;
+}
+
+int report_json_write(FILE *f, const struct check_run *run, struct error *err)
+{
+	cJSON *root = cJSON_CreateObject(), *files, *summary;
+	char *text = NULL;
+	int i, ok;
+
+	ok = root && cJSON_AddStringToObject(root, "tool", "lightable " LIGHTABLE_VERSION) &&
+	     cJSON_AddStringToObject(root, "rules", run->rules_source) &&
+	     cJSON_AddStringToObject(root, "color_config", run->color_config) &&
+	     add_string_or_null(root, "rig", run->rig) &&
+	     (summary = cJSON_AddObjectToObject(root, "summary")) &&
+	     add_number(summary, "files", run->nfiles) && add_number(summary, "errors", run->errors) &&
+	     add_number(summary, "warnings", run->warnings) &&
+	     add_number(summary, "tool_errors", run->tool_errors) &&
+	     (files = cJSON_AddArrayToObject(root, "files"));
+	for (i = 0; ok && i < run->nfiles; i++)
+		ok = add_file(files, &run->files[i]);
+	ok = ok && add_cast(root, run) && (text = cJSON_Print(root)) != NULL;
+	cJSON_Delete(root);
+	if (!ok) {
+		free(text);
+		return error_set(err, ERR_NOMEM, "out of memory writing the JSON report");
+	}
+	fputs(text, f);
+	fputc('\n', f);
+	free(text);
+	if (fflush(f) || ferror(f))
+		return error_set(err, ERR_IO, "cannot write the report: %s", strerror(errno ? errno : EIO));
+	return 0;
+}

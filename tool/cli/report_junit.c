@@ -1,0 +1,117 @@
+/*
+ * report_junit.c - --format junit for CI systems: one testsuite for the
+ * run, one testcase per file (classname lightable.check.ROLE), one
+ * <failure> per error finding, an <error> for a file the tool could not
+ * check, warnings in the testcase's <system-out>.
+ */
+#include <errno.h>
+#include <string.h>
+#include "cli/reports.h"
+
+/* Text for an XML attribute or element: escaped, control characters dropped. */
+static void put_xml(FILE *f, const char *s)
+{
+	for (; *s; s++) {
+		unsigned char c = (unsigned char)*s;
+
+		switch (c) {
+		case '&': fputs("&amp;", f); break;
+		case '<': fputs("&lt;", f); break;
+		case '>': fputs("&gt;", f); break;
+		case '"': fputs("&quot;", f); break;
+		case '\'': fputs("&apos;", f); break;
+		default:
+			if (c >= 0x20 || c == '\t' || c == '\n')
+				fputc(c, f);
+		}
+	}
+}
+
+static int count_errors(const struct check_file *cf)
+{
+	int k, n = 0;
+
+	for (k = 0; k < cf->nfindings; k++)
+		n += cf->findings[k].severity == SEV_ERROR;
+	return n;
+}
+
+static void put_testcase(FILE *f, const struct check_file *cf)
+{
+	int k, warnings = 0;
+
+	fputs("    <testcase classname=\"lightable.check.", f);
+	put_xml(f, cf->role[0] ? cf->role : "file");
+	fputs("\" name=\"", f);
+	put_xml(f, cf->path);
+	fputs("\">\n", f);
+	if (cf->tool_error) {
+		fputs("      <error type=\"tool\" message=\"", f);
+		put_xml(f, cf->error);
+		fputs("\"/>\n", f);
+	}
+	for (k = 0; k < cf->nfindings; k++) {
+		const struct finding *fd = &cf->findings[k];
+
+		warnings += fd->severity == SEV_WARNING;
+		if (fd->severity != SEV_ERROR)
+			continue;
+		fputs("      <failure type=\"", f);
+		put_xml(f, fd->check);
+		fputs("\" message=\"", f);
+		put_xml(f, fd->message);
+		fputs("\">", f);
+		put_xml(f, cf->path);
+		fputs(": error: ", f);
+		put_xml(f, fd->check);
+		fputs(": ", f);
+		put_xml(f, fd->message);
+		if (fd->rule[0]) {
+			fputs(" [", f);
+			put_xml(f, fd->rule);
+			fputc(']', f);
+		}
+		fputs("</failure>\n", f);
+	}
+	if (warnings) {
+		fputs("      <system-out>", f);
+		for (k = 0; k < cf->nfindings; k++) {
+			const struct finding *fd = &cf->findings[k];
+
+			if (fd->severity != SEV_WARNING)
+				continue;
+			put_xml(f, cf->path);
+			fputs(": warning: ", f);
+			put_xml(f, fd->check);
+			fputs(": ", f);
+			put_xml(f, fd->message);
+			fputc('\n', f);
+		}
+		fputs("</system-out>\n", f);
+	}
+	fputs("    </testcase>\n", f);
+}
+
+int report_junit_write(FILE *f, const struct check_run *run, struct error *err)
+{
+	int i, failures = 0;
+
+	for (i = 0; i < run->nfiles; i++)
+		failures += count_errors(&run->files[i]);
+	fputs("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", f);
+	fprintf(f, "<testsuites name=\"lightable check\" tests=\"%d\" failures=\"%d\" errors=\"%d\">\n",
+		run->nfiles, failures, run->tool_errors);
+	fprintf(f, "  <testsuite name=\"lightable check\" tests=\"%d\" failures=\"%d\" errors=\"%d\" skipped=\"0\">\n",
+		run->nfiles, failures, run->tool_errors);
+	fputs("    <properties>\n      <property name=\"rules\" value=\"", f);
+	put_xml(f, run->rules_source);
+	fputs("\"/>\n      <property name=\"color_config\" value=\"", f);
+	put_xml(f, run->color_config);
+	fputs("\"/>\n    </properties>\n", f);
+	for (i = 0; i < run->nfiles; i++)
+		put_testcase(f, &run->files[i]);
+	fputs("  </testsuite>\n</testsuites>\n", f);
+	if (fflush(f) || ferror(f))
+		return error_set(err, ERR_IO, "cannot write the report: %s", strerror(errno ? errno : EIO));
+	return 0;
+}

@@ -1,0 +1,92 @@
+/*
+ * asset.h - asset manifests (*.asset, INI), read by check and render.
+ *
+ *   [asset]
+ *   name = drake                 ; default: the file's base name
+ *   mesh = drake.obj             ; optional; paths are relative to the .asset file
+ *
+ *   [material skin]              ; NAME = the OBJ usemtl name
+ *   role = skin                  ; face | skin | hair | cloth | default
+ *   model = skin_sss             ; shading model (render checks the name)
+ *   diffuse = drake_skin_col.png ; maps: diffuse normal ao specular mask
+ *   ao = drake_orm.png
+ *   ao.channel = r               ; MAP.channel: r g b a (a packed map)
+ *   diffuse.colorspace = sRGB    ; MAP.colorspace: decode from this space
+ *   model.wrap = 0.2             ; model.* keys are kept, unparsed, for render
+ *
+ * The loader checks the syntax and the key names; it does not open the
+ * maps or the mesh, so one missing map fails only that map (the caller
+ * reports it with the line that named it).  A bare mesh with an MTL file is
+ * an asset with defaults: asset_from_mesh().
+ */
+#ifndef LT_ASSET_H
+#define LT_ASSET_H
+
+#include "core/error.h"
+#include "core/mesh.h"
+
+enum asset_map_kind {
+	ASSET_MAP_DIFFUSE = 0,
+	ASSET_MAP_NORMAL,
+	ASSET_MAP_AO,
+	ASSET_MAP_SPECULAR,
+	ASSET_MAP_MASK,
+	ASSET_NMAPS
+};
+
+enum material_role {
+	MATERIAL_DEFAULT = 0,
+	MATERIAL_FACE,
+	MATERIAL_SKIN,
+	MATERIAL_HAIR,
+	MATERIAL_CLOTH
+};
+
+#define ASSET_PATH_MAX 4096
+
+struct asset_map {
+	char path[ASSET_PATH_MAX];	/* resolved against the asset's folder; "" = none */
+	int channel;			/* 0..3 for a packed map, -1 = all channels */
+	char colorspace[64];		/* "" = not given */
+	int line;			/* line of the key that named it */
+};
+
+struct asset_param {			/* a model.* key, for render */
+	char key[64];			/* without the "model." prefix */
+	char value[256];
+	int line;
+};
+
+struct asset_material {
+	char name[MESH_NAME_MAX];
+	enum material_role role;
+	char model[64];			/* "" = the role's default */
+	struct asset_map maps[ASSET_NMAPS];
+	struct asset_param *params;
+	int nparams;
+	int line;
+};
+
+struct asset {
+	char path[ASSET_PATH_MAX];	/* the .asset file (or the mesh, for asset_from_mesh) */
+	char name[128];
+	char mesh[ASSET_PATH_MAX];	/* resolved; "" = no mesh */
+	int mesh_line;
+	struct asset_material *materials;
+	int nmaterials;
+};
+
+/* Errors name the file and line: "drake.asset:7: unknown key 'difuse'". */
+int asset_load(const char *path, struct asset *a, struct error *err);
+/* One material per mesh material, role default, diffuse from the MTL's map_Kd. */
+int asset_from_mesh(const char *mesh_path, const struct mesh *m, struct asset *a,
+		    struct error *err);
+void asset_release(struct asset *a);	/* NULL-safe, idempotent */
+
+const char *asset_map_name(enum asset_map_kind k);	/* "diffuse", ... */
+const char *material_role_name(enum material_role r);	/* "face", ... */
+int material_role_parse(const char *s, enum material_role *out);	/* 0, or -1 if unknown */
+/* The material of that name, or NULL. */
+const struct asset_material *asset_find_material(const struct asset *a, const char *name);
+
+#endif

@@ -1,0 +1,38 @@
+/*
+ * rig.h - light rigs (presets/rigs/NAME.rig, INI), read by check and render.
+ *
+ *   [sun]
+ *   direction = 0.5 0.7 0.5   ; towards the sun (the L of N.L), normalised on load
+ *   color = 1 1 1             ; linear RGB, multiplied by intensity
+ *   intensity = 4
+ *
+ *   [ambient]
+ *   color = 1 0.9 0.7
+ *   intensity = 1
+ *
+ * The talk's lighting equation: direct = diffuse * sun * max(N.L, 0),
+ * ambient = diffuse * AO * ambient_light.  Irradiance E_sun is
+ * color * intensity on a surface facing the sun; E_ambient is
+ * color * intensity from a uniform sky.
+ */
+#ifndef LT_RIG_H
+#define LT_RIG_H
+
+#include "core/error.h"
+
+struct rig {
+	double sun_direction[3];	/* unit, towards the light */
+	double sun_color[3];
+	double sun_intensity;
+	double ambient_color[3];
+	double ambient_intensity;
+	char path[4096];
+};
+
+/* Every key is required; errors name the file and line. */
+int rig_load(const char *path, struct rig *r, struct error *err);
+/* Linear irradiance of each light (color * intensity), per channel. */
+void rig_sun_irradiance(const struct rig *r, double e[3]);
+void rig_ambient_irradiance(const struct rig *r, double e[3]);
+
+#endif

@@ -1,0 +1,586 @@
+/*
+ * rules.c - loading rule files (through ini_file.c, for line numbers) and
+ * layering them per file.  A section's end is checked when the next one
+ * starts or the file ends (a rule must select something); two sections of
+ * the same name stay two sections.
+ */
+#define _GNU_SOURCE
+#include <dirent.h>
+#include <errno.h>
+#include <fnmatch.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include "io/ini_file.h"
+#include "io/rules.h"
+
+struct param_def {
+	const char *key;
+	enum rule_type type;
+	double lo, hi, builtin;
+};
+
+static const struct param_def params[RULE_NPARAMS] = {
+#define RULE_DEF(e, key, type, lo, hi, builtin) { key, type, lo, hi, builtin },
+	RULE_PARAMS(RULE_DEF)
+#undef RULE_DEF
+};
+
+int rule_param_find(const char *key)
+{
+	int i;
+
+	for (i = 0; i < RULE_NPARAMS; i++)
+		if (!strcmp(params[i].key, key))
+			return i;
+	return -1;
+}
+
+const char *rule_param_key(enum rule_param p)
+{
+	return (unsigned)p < RULE_NPARAMS ? params[p].key : "?";
+}
+
+double rule_param_builtin(enum rule_param p)
+{
+	return (unsigned)p < RULE_NPARAMS ? params[p].builtin : NAN;
+}
+
+double rule_get(const struct rule_values *v, enum rule_param p)
+{
+	if ((unsigned)p >= RULE_NPARAMS)
+		return NAN;
+	return v->set[p] ? v->value[p] : params[p].builtin;
+}
+
+/* The parameter "NAME.severity", or -1. */
+static int severity_param(const char *name)
+{
+	char key[96];
+
+	if (snprintf(key, sizeof(key), "%s.severity", name) >= (int)sizeof(key))
+		return -1;
+	return rule_param_find(key);
+}
+
+int rule_severity(const struct rule_values *v, const char *finding)
+{
+	char check[64];
+	const char *dot;
+	int p = severity_param(finding);
+
+	if (p >= 0 && v->set[p])
+		return (int)v->value[p];
+	dot = strchr(finding, '.');
+	if (!dot)
+		return 0;
+	snprintf(check, sizeof(check), "%.*s", (int)(dot - finding), finding);
+	p = severity_param(check);
+	if (p >= 0 && v->set[p])
+		return (int)v->value[p];
+	return 0;
+}
+
+void rule_origin_format(const struct rule_values *v, enum rule_param p, char *out, size_t outsize)
+{
+	const struct rule_origin *o;
+	const char *base;
+
+	out[0] = '\0';
+	if ((unsigned)p >= RULE_NPARAMS || !v->set[p] || !v->origin[p].file)
+		return;
+	o = &v->origin[p];
+	base = strrchr(o->file, '/');
+	base = base ? base + 1 : o->file;
+	snprintf(out, outsize, "rule %s, %s:%d", o->rule ? o->rule : "?", base, o->line);
+}
+
+int rule_glob_match(const char *pattern, const char *path)
+{
+	const char *p;
+
+	if (!strchr(pattern, '/')) {
+		const char *base = strrchr(path, '/');
+		return fnmatch(pattern, base ? base + 1 : path, FNM_CASEFOLD) == 0;
+	}
+	/* A pattern with a directory matches the path or any tail of it after a '/'. */
+	for (p = path; p; p = strchr(p, '/')) {
+		if (*p == '/')
+			p++;
+		if (fnmatch(pattern, p, FNM_CASEFOLD) == 0)
+			return 1;
+	}
+	return 0;
+}
+
+static int role_is(const char *role, const char *list)
+{
+	size_t n = strlen(role);
+	const char *p = list;
+
+	while (n && (p = strstr(p, role)) != NULL) {
+		if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0'))
+			return 1;
+		p += n;
+	}
+	return 0;
+}
+
+static int role_is_map(const char *role)
+{
+	return role_is(role, RULE_MAP_ROLES);
+}
+
+/* ---- loading -------------------------------------------------------- */
+
+struct load_ctx {
+	struct rules *r;
+	const char *file;	/* stored copy, outlives the load */
+	int line;		/* line of the key being handled */
+	int section_kind;	/* 0 none, 1 rule, 2 role */
+	struct error *err;
+};
+
+static int grow(void **arr, int n, size_t elem)
+{
+	void *p;
+
+	if (n & (n - 1))	/* grow at powers of two only */
+		return 0;
+	p = realloc(*arr, (size_t)(n ? 2 * n : 4) * elem);
+	if (!p)
+		return -1;
+	*arr = p;
+	return 0;
+}
+
+static int split_words(struct load_ctx *c, const char *value, char ***list, int *n)
+{
+	const char *p = value;
+
+	while (*p) {
+		size_t len;
+		char *w;
+
+		while (*p == ' ' || *p == '\t')
+			p++;
+		if (!*p)
+			break;
+		len = strcspn(p, " \t");
+		if (grow((void **)list, *n, sizeof(char *)) || !(w = strndup(p, len)))
+			return error_set(c->err, ERR_NOMEM, "%s: out of memory", c->file);
+		(*list)[(*n)++] = w;
+		p += len;
+	}
+	return 0;
+}
+
+static int check_section_end(struct load_ctx *c)
+{
+	struct rule *ru;
+
+	if (c->section_kind != 1)
+		return 0;
+	ru = &c->r->rules[c->r->nrules - 1];
+	if (ru->nmatch == 0 && ru->nroles == 0)
+		return error_set(c->err, ERR_FORMAT,
+				 "%s:%d: rule '%s' selects no files (give 'match' or 'role')",
+				 c->file, ru->line, ru->name);
+	return 0;
+}
+
+static int start_section(void *user, const char *section, int line, struct error *err)
+{
+	struct load_ctx *c = user;
+	char kind[16], name[64], extra[8];
+	int n;
+
+	if (check_section_end(c))
+		return -1;
+	n = sscanf(section, "%15s %63s %7s", kind, name, extra);
+	c->section_kind = 0;
+	if (n < 1 || (strcmp(kind, "rule") && strcmp(kind, "role")))
+		return error_set(c->err, ERR_FORMAT,
+				 "%s:%d: unknown section '[%s]' (expected [rule NAME] or [role NAME])",
+				 c->file, line, section);
+	if (n != 2)
+		return error_set(c->err, ERR_FORMAT, "%s:%d: section '[%s]' needs one name",
+				 c->file, line, section);
+	if (!strcmp(kind, "rule")) {
+		struct rule *ru;
+
+		if (grow((void **)&c->r->rules, c->r->nrules, sizeof(struct rule)))
+			return error_set(c->err, ERR_NOMEM, "%s: out of memory", c->file);
+		ru = &c->r->rules[c->r->nrules++];
+		memset(ru, 0, sizeof(*ru));
+		snprintf(ru->name, sizeof(ru->name), "%s", name);
+		ru->file = c->file;
+		ru->line = line;
+		c->section_kind = 1;
+	} else {
+		struct rule_role *ro;
+
+		if (!role_is(name, RULE_MAP_ROLES) && !role_is(name, RULE_MATERIAL_ROLES))
+			return error_set(c->err, ERR_FORMAT,
+					 "%s:%d: unknown role '%s' (roles: %s, %s)", c->file,
+					 line, name, RULE_MAP_ROLES, RULE_MATERIAL_ROLES);
+		if (grow((void **)&c->r->roles, c->r->nroles, sizeof(struct rule_role)))
+			return error_set(c->err, ERR_NOMEM, "%s: out of memory", c->file);
+		ro = &c->r->roles[c->r->nroles++];
+		memset(ro, 0, sizeof(*ro));
+		snprintf(ro->role, sizeof(ro->role), "%.15s", name);
+		ro->file = c->file;
+		ro->line = line;
+		c->section_kind = 2;
+	}
+	return 0;
+}
+
+static int parse_value(struct load_ctx *c, int p, const char *name, const char *value, double *out)
+{
+	const struct param_def *d = &params[p];
+	char *end;
+
+	switch (d->type) {
+	case RULE_NUMBER:
+		errno = 0;
+		*out = strtod(value, &end);
+		if (!*value || *end || errno || !isfinite(*out))
+			return error_set(c->err, ERR_FORMAT, "%s:%d: '%s' is not a number for '%s'",
+					 c->file, c->line, value, name);
+		if (*out < d->lo || *out > d->hi)
+			return error_set(c->err, ERR_FORMAT,
+					 "%s:%d: %s = %s is out of range [%g, %g]",
+					 c->file, c->line, name, value, d->lo, d->hi);
+		return 0;
+	case RULE_BOOL:
+		if (!strcasecmp(value, "yes") || !strcasecmp(value, "true") ||
+		    !strcasecmp(value, "on") || !strcmp(value, "1"))
+			*out = 1;
+		else if (!strcasecmp(value, "no") || !strcasecmp(value, "false") ||
+			 !strcasecmp(value, "off") || !strcmp(value, "0"))
+			*out = 0;
+		else
+			return error_set(c->err, ERR_FORMAT,
+					 "%s:%d: '%s' is not yes or no for '%s'",
+					 c->file, c->line, value, name);
+		return 0;
+	case RULE_SEVERITY:
+		if (!strcmp(value, "off"))
+			*out = 0;
+		else if (!strcmp(value, "info"))
+			*out = 1;
+		else if (!strcmp(value, "warning"))
+			*out = 2;
+		else if (!strcmp(value, "error"))
+			*out = 3;
+		else
+			return error_set(c->err, ERR_FORMAT,
+					 "%s:%d: bad severity '%s' for '%s' (off, info, warning, error)",
+					 c->file, c->line, value, name);
+		return 0;
+	case RULE_CHANNELS: {
+		const char *s = value;
+		unsigned mask = 0;
+
+		while (*s) {
+			if (*s == ' ' || *s == '\t') {
+				s++;
+				continue;
+			}
+			if (*s < '1' || *s > '4' || (s[1] && s[1] != ' ' && s[1] != '\t'))
+				return error_set(c->err, ERR_FORMAT,
+						 "%s:%d: '%s' is not a list of channel counts 1-4 for '%s'",
+						 c->file, c->line, value, name);
+			mask |= 1u << (*s - '1');
+			s++;
+		}
+		if (!mask)
+			return error_set(c->err, ERR_FORMAT, "%s:%d: '%s' needs at least one channel count",
+					 c->file, c->line, name);
+		*out = mask;
+		return 0;
+	}
+	}
+	return -1;
+}
+
+static int role_key(struct load_ctx *c, const char *name, const char *value)
+{
+	struct rule_role *ro = &c->r->roles[c->r->nroles - 1];
+
+	if (strcmp(name, "match"))
+		return error_set(c->err, ERR_FORMAT,
+				 "%s:%d: unknown key '%s' in [role %s] (only 'match')",
+				 c->file, c->line, name, ro->role);
+	return split_words(c, value, &ro->match, &ro->nmatch);
+}
+
+static int rule_roles(struct load_ctx *c, struct rule *ru, const char *value)
+{
+	char **words = NULL;
+	int n = 0, i, maps = 0, mats = 0, rc = 0;
+
+	if (split_words(c, value, &words, &n))
+		return -1;
+	for (i = 0; i < n && !rc; i++) {
+		int is_map = role_is_map(words[i]);
+
+		if (!is_map && !role_is(words[i], RULE_MATERIAL_ROLES))
+			rc = error_set(c->err, ERR_FORMAT, "%s:%d: unknown role '%s' (roles: %s, %s)",
+				       c->file, c->line, words[i], RULE_MAP_ROLES, RULE_MATERIAL_ROLES);
+		else if ((is_map ? ++maps : ++mats) > 1 || ru->nroles >= 2)
+			rc = error_set(c->err, ERR_FORMAT,
+				       "%s:%d: 'role' takes at most one map role and one material role",
+				       c->file, c->line);
+		else
+			snprintf(ru->roles[ru->nroles++], RULE_ROLE_MAX, "%.15s", words[i]);
+	}
+	for (i = 0; i < n; i++)
+		free(words[i]);
+	free(words);
+	return rc;
+}
+
+static int rule_key(struct load_ctx *c, const char *name, const char *value)
+{
+	struct rule *ru = &c->r->rules[c->r->nrules - 1];
+	double v = 0;
+	int p;
+
+	if (!strcmp(name, "match"))
+		return split_words(c, value, &ru->match, &ru->nmatch);
+	if (!strcmp(name, "role"))
+		return rule_roles(c, ru, value);
+	if (!strcmp(name, "colorspace")) {
+		if (!*value || strlen(value) >= sizeof(ru->values.colorspace))
+			return error_set(c->err, ERR_FORMAT, "%s:%d: bad colour space name '%s'",
+					 c->file, c->line, value);
+		snprintf(ru->values.colorspace, sizeof(ru->values.colorspace), "%s", value);
+		ru->values.colorspace_origin.line = c->line;
+		return 0;
+	}
+	p = rule_param_find(name);
+	if (p < 0) {
+		const char *dot = strchr(name, '.');
+		char check[64];
+
+		snprintf(check, sizeof(check), "%.*s", dot ? (int)(dot - name) : (int)strlen(name), name);
+		if (!dot || severity_param(check) < 0)
+			return error_set(c->err, ERR_FORMAT, "%s:%d: unknown check '%s' in key '%s'",
+					 c->file, c->line, check, name);
+		return error_set(c->err, ERR_FORMAT, "%s:%d: unknown key '%s'", c->file, c->line, name);
+	}
+	if (parse_value(c, p, name, value, &v))
+		return -1;
+	ru->values.value[p] = v;
+	ru->values.set[p] = 1;
+	ru->values.origin[p].line = c->line;
+	return 0;
+}
+
+static int on_key(void *user, const char *section, const char *name, const char *value,
+		  int line, struct error *err)
+{
+	struct load_ctx *c = user;
+
+	c->line = line;
+	if (c->section_kind == 0)
+		return error_set(err, ERR_FORMAT,
+				 "%s:%d: key '%s' outside a section ([rule NAME] or [role NAME])",
+				 c->file, line, name);
+	if (c->section_kind == 2)
+		return role_key(c, name, value);
+	return rule_key(c, name, value);
+}
+
+static int load_file(struct rules *r, const char *path, struct error *err)
+{
+	static const struct ini_callbacks cb = { start_section, on_key };
+	struct load_ctx c;
+	char *stored;
+
+	memset(&c, 0, sizeof(c));
+	if (grow((void **)&r->files, r->nfiles, sizeof(char *)) || !(stored = strdup(path)))
+		return error_set(err, ERR_NOMEM, "out of memory loading '%s'", path);
+	r->files[r->nfiles++] = stored;
+	c.r = r;
+	c.file = stored;
+	c.err = err;
+	if (ini_file_parse(path, &cb, &c, err))
+		return -1;
+	return check_section_end(&c);
+}
+
+static int compare_names(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+static int load_dir(struct rules *r, const char *dir, struct error *err)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	char **names = NULL;
+	int n = 0, i, rc = 0;
+
+	if (!d)
+		return error_set(err, ERR_IO, "cannot open '%s': %s", dir, strerror(errno));
+	while ((e = readdir(d)) != NULL) {
+		size_t len = strlen(e->d_name);
+		char *full;
+
+		if (e->d_name[0] == '.' || len < 7 || strcmp(e->d_name + len - 6, ".rules"))
+			continue;
+		if (grow((void **)&names, n, sizeof(char *)) ||
+		    asprintf(&full, "%s/%s", dir, e->d_name) < 0) {
+			rc = error_set(err, ERR_NOMEM, "out of memory listing '%s'", dir);
+			break;
+		}
+		names[n++] = full;
+	}
+	closedir(d);
+	if (!rc && n == 0)
+		rc = error_set(err, ERR_NOTFOUND, "no *.rules files in '%s'", dir);
+	if (!rc)
+		qsort(names, (size_t)n, sizeof(char *), compare_names);
+	for (i = 0; i < n; i++) {
+		if (!rc)
+			rc = load_file(r, names[i], err);
+		free(names[i]);
+	}
+	free(names);
+	return rc;
+}
+
+/* Origins were recorded as lines only: the rules array moved while it grew. */
+static void fix_origins(struct rules *r)
+{
+	int i, p;
+
+	for (i = 0; i < r->nrules; i++) {
+		struct rule *ru = &r->rules[i];
+
+		for (p = 0; p < RULE_NPARAMS; p++) {
+			ru->values.origin[p].file = ru->file;
+			ru->values.origin[p].rule = ru->name;
+		}
+		ru->values.colorspace_origin.file = ru->file;
+		ru->values.colorspace_origin.rule = ru->name;
+	}
+}
+
+int rules_load(const char *path, struct rules *r, struct error *err)
+{
+	DIR *d;
+	int rc;
+
+	memset(r, 0, sizeof(*r));
+	snprintf(r->source, sizeof(r->source), "%s", path);
+	d = opendir(path);
+	if (d) {
+		closedir(d);
+		rc = load_dir(r, path, err);
+	} else {
+		rc = load_file(r, path, err);
+	}
+	if (rc) {
+		rules_release(r);
+		return -1;
+	}
+	fix_origins(r);
+	return 0;
+}
+
+static void free_words(char **w, int n)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		free(w[i]);
+	free(w);
+}
+
+void rules_release(struct rules *r)
+{
+	int i;
+
+	if (!r)
+		return;
+	for (i = 0; i < r->nrules; i++)
+		free_words(r->rules[i].match, r->rules[i].nmatch);
+	for (i = 0; i < r->nroles; i++)
+		free_words(r->roles[i].match, r->roles[i].nmatch);
+	free_words(r->files, r->nfiles);
+	free(r->rules);
+	free(r->roles);
+	memset(r, 0, sizeof(*r));
+}
+
+/* ---- applying ------------------------------------------------------- */
+
+static int any_glob(char *const *globs, int n, const char *path)
+{
+	int i;
+
+	for (i = 0; i < n; i++)
+		if (rule_glob_match(globs[i], path))
+			return 1;
+	return 0;
+}
+
+void rules_assign_roles(const struct rules *r, const char *path,
+			char map_role[RULE_ROLE_MAX], char material_role[RULE_ROLE_MAX])
+{
+	int i;
+
+	for (i = 0; i < r->nroles; i++) {
+		const struct rule_role *ro = &r->roles[i];
+		char *slot = role_is_map(ro->role) ? map_role : material_role;
+
+		if (!slot[0] && any_glob(ro->match, ro->nmatch, path))
+			snprintf(slot, RULE_ROLE_MAX, "%s", ro->role);
+	}
+}
+
+static int selects(const struct rule *ru, const char *path, const char *map_role,
+		   const char *material_role)
+{
+	int i;
+
+	if (ru->nmatch && !any_glob(ru->match, ru->nmatch, path))
+		return 0;
+	for (i = 0; i < ru->nroles; i++)
+		if (strcmp(ru->roles[i], map_role) && strcmp(ru->roles[i], material_role))
+			return 0;
+	return 1;
+}
+
+int rules_resolve(const struct rules *r, const char *path, const char *map_role,
+		  const char *material_role, struct rule_values *out)
+{
+	int i, p, n = 0;
+
+	memset(out, 0, sizeof(*out));
+	for (i = 0; i < r->nrules; i++) {
+		const struct rule *ru = &r->rules[i];
+
+		if (!selects(ru, path, map_role ? map_role : "", material_role ? material_role : ""))
+			continue;
+		n++;
+		for (p = 0; p < RULE_NPARAMS; p++) {
+			if (!ru->values.set[p])
+				continue;
+			out->value[p] = ru->values.value[p];
+			out->set[p] = 1;
+			out->origin[p] = ru->values.origin[p];
+		}
+		if (ru->values.colorspace[0]) {
+			memcpy(out->colorspace, ru->values.colorspace, sizeof(out->colorspace));
+			out->colorspace_origin = ru->values.colorspace_origin;
+		}
+	}
+	return n;
+}
