@@ -92,8 +92,10 @@ static void build_run(struct check_run *run)
 	memset(run, 0, sizeof(*run));
 	snprintf(run->rules_source, sizeof(run->rules_source), "rules/<default>.rules");
 	snprintf(run->color_config, sizeof(run->color_config), "presets/ocio/config.ocio");
+	snprintf(run->rig, sizeof(run->rig), "presets/rigs/sun_shadow.rig");
 	f = check_run_add_file(run, "maps/a<b>&\"c'_diffuse.png");
 	snprintf(f->role, sizeof(f->role), "diffuse");
+	snprintf(f->material_role, sizeof(f->material_role), "face");
 	f->width = 64;
 	f->height = 32;
 	f->channels = 3;
@@ -113,8 +115,11 @@ static void build_run(struct check_run *run)
 	f->m.has_histogram = 1;
 	for (i = 0; i < HISTOGRAM_BINS; i++)
 		f->m.histogram[i] = (i >= 20 && i < 60) ? 1.0 / 40 : 0;
-	CHECK(check_file_add_finding(f, "darkness", SEV_ERROR, 0.124, 0.05,
-				     "12.4%% of texels below linear 0.0126 (limit 5%%) <script>x</script>") != NULL);
+	fd = check_file_add_finding(f, "darkness", SEV_ERROR, 0.124, 0.05,
+				    "12.4%% of texels below linear 0.0126 (limit 5%%) <script>x</script>");
+	CHECK(fd != NULL);
+	if (fd)
+		snprintf(fd->rule, sizeof(fd->rule), "rule diffuse, studio&co.rules:25");
 	fd = check_file_add_finding(f, "histogram.p1", SEV_WARNING, 0.002, 0.02, "p1 0.002 below 0.02");
 	CHECK(fd != NULL);
 	fd->has_region = 1;
@@ -246,6 +251,9 @@ static void test_page_content(void)
 	CHECK(strstr(html, "p1 <b>0.002</b>") != NULL);
 	CHECK(strstr(html, "12.40% of texels below linear 0.0126 (sRGB 29)") != NULL);
 	CHECK(strstr(html, "not measured") != NULL);
+	CHECK(strstr(html, "rule diffuse, studio&amp;co.rules:25") != NULL);
+	CHECK(strstr(html, "role <b>diffuse</b> on <b>face</b>") != NULL);
+	CHECK(strstr(html, "<dt>light rig</dt><dd>presets/rigs/sun_shadow.rig</dd>") != NULL);
 	/* the unreadable file, the cast, the header */
 	CHECK(strstr(html, "could not be checked (exit status 3)") != NULL);
 	CHECK(strstr(html, "ambient too low: AO 0.41 vs median 0.72") != NULL);

@@ -471,12 +471,21 @@ static void put_histogram(FILE *f, const struct check_file *cf)
 	if (m->has_percentiles) {
 		const double pv[3] = { m->p1, m->p50, m->p99 };
 		const char *pn[3] = { "p1", "p50", "p99" };
+		double xs[3];
 
 		for (i = 0; i < 3; i++) {
-			double x = hist_x(pv[i]);
-			fprintf(f, "<path d=\"M%.1f %d l-4 -7 h8 z\" class=\"pmark\"/>"
-				"<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\" class=\"tick\">%s</text>\n",
-				x, PLOT_T - 1, x, PLOT_T - 11, pn[i]);
+			xs[i] = hist_x(pv[i]);
+			fprintf(f, "<path d=\"M%.1f %d l-4 -7 h8 z\" class=\"pmark\"/>\n", xs[i], PLOT_T - 1);
+		}
+		/* marks closer than a label's width share one label: "p1-p99" */
+		for (i = 0; i < 3; ) {
+			int j = i;
+
+			while (j + 1 < 3 && xs[j + 1] - xs[i] < 26)
+				j++;
+			fprintf(f, "<text x=\"%.1f\" y=\"%d\" text-anchor=\"middle\" class=\"tick\">%s%s%s</text>\n",
+				(xs[i] + xs[j]) / 2, PLOT_T - 11, pn[i], i == j ? "" : "&#8211;", i == j ? "" : pn[j]);
+			i = j + 1;
 		}
 	}
 	fputs("</svg><figcaption>linear luminance of the texels that matter; bars: share of texels per bin (64 bins, 2^-12 to 1)", f);
@@ -528,6 +537,8 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 		fprintf(f, "<div class=\"sub\">as sRGB 8-bit: p1 %d, p50 %d, p99 %d</div>",
 			srgb8_of_linear(m->p1), srgb8_of_linear(m->p50), srgb8_of_linear(m->p99));
 		fputs("</td></tr>\n", f);
+		if (m->mean_luminance > 0)
+			fprintf(f, "<div class=\"sub\">mean %s</div>", num(a, sizeof(a), m->mean_luminance));
 		put_row_start(f, "dynamic range");
 		fprintf(f, "%s&#215; (p99 / p1)</td></tr>\n", num(a, sizeof(a), m->dynamic_range));
 	}
@@ -558,6 +569,18 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 			fprintf(f, " (detail of a %.0f &#215; %.0f map)",
 				m->effective_resolution * cf->width, m->effective_resolution * cf->height);
 		fputs("</td></tr>\n", f);
+	}
+	if (m->has_normal_map) {
+		put_row_start(f, "normal decode");
+		fprintf(f, "mean length %s; %.2f%% of texels off unit length; %.2f%% with negative blue</td></tr>\n",
+			num(a, sizeof(a), m->normal_mean_length), 100.0 * m->normal_off_length_fraction,
+			100.0 * m->normal_negative_blue_fraction);
+	}
+	if (m->has_cast) {
+		put_row_start(f, "under the rig");
+		fprintf(f, "albedo %s, AO %s; direct (sun) %s, ambient (shadow) %s</td></tr>\n",
+			num(a, sizeof(a), m->cast_albedo), num(b, sizeof(b), m->cast_ao),
+			num(c, sizeof(c), m->cast_direct), num(d, sizeof(d), m->cast_ambient));
 	}
 	if (m->has_normal_detail) {
 		put_row_start(f, "normal detail strength");
@@ -591,10 +614,16 @@ static void put_findings(FILE *f, const struct check_file *cf)
 		put_text(f, fd->check);
 		fputs("</td><td>", f);
 		put_text(f, fd->message);
-		fprintf(f, "</td><td class=\"n\">%s</td><td class=\"n\">%s</td><td>",
+		if (fd->rule[0]) {
+			fputs("<div class=\"sub\">", f);
+			put_text(f, fd->rule);
+			fputs("</div>", f);
+		}
+		fprintf(f, "</td><td class=\"n\">%s</td><td class=\"n\">%s",
 			num(a, sizeof(a), fd->value), num(b, sizeof(b), fd->threshold));
+		fputs("</td><td class=\"where\">", f);
 		if (fd->has_region)
-			fprintf(f, "x %d&#8211;%d, y %d&#8211;%d", fd->x0, fd->x1, fd->y0, fd->y1);
+			fprintf(f, "x %d&#8211;%d<br>y %d&#8211;%d", fd->x0, fd->x1, fd->y0, fd->y1);
 		fputs("</td></tr>\n", f);
 	}
 	fputs("</tbody></table>\n", f);
@@ -624,6 +653,11 @@ static int put_file(FILE *f, const struct check_file *cf, int index, struct erro
 	if (cf->role[0]) {
 		fputs("role <b>", f);
 		put_text(f, cf->role);
+		fputs("</b>", f);
+	}
+	if (cf->material_role[0]) {
+		fputs(cf->role[0] ? " on <b>" : "on <b>", f);
+		put_text(f, cf->material_role);
 		fputs("</b>", f);
 	}
 	if (cf->asset[0]) {
@@ -715,6 +749,7 @@ static const char style_sheet[] =
 	".na{color:var(--muted);font-style:italic}\n"
 	".findings{margin-top:12px;font-size:13px}\n"
 	".findings td.check{font-family:ui-monospace,'DejaVu Sans Mono',monospace;white-space:nowrap}\n"
+	".findings td.where{white-space:nowrap;color:var(--muted);font-size:12px}\n"
 	"tr.finding.error td{background:#fef2f2}tr.finding.warning td{background:#fffbeb}\n"
 	".clean{color:var(--ok);font-weight:600;margin:8px 0 0}\n"
 	".toolerror{background:#faf5ff;border-left:4px solid #7e22ce;padding:8px 12px;margin:0}\n"
@@ -749,6 +784,10 @@ static void put_header(FILE *f, const struct check_run *run)
 	put_text(f, run->rules_source[0] ? run->rules_source : "(none)");
 	fputs("</dd><dt>colour config</dt><dd>", f);
 	put_text(f, run->color_config[0] ? run->color_config : "(none)");
+	if (run->rig[0]) {
+		fputs("</dd><dt>light rig</dt><dd>", f);
+		put_text(f, run->rig);
+	}
 	fputs("</dd></dl>\n</header>\n", f);
 }
 
