@@ -10,10 +10,13 @@
  * Size limit: max_pixels is checked on the header that ImageInput::open
  * parsed, before any pixel buffer is allocated.
  *
- * Truncation: for some truncated PNG and JPEG files OpenImageIO 2.4 returns
- * success with only a warning (libjpeg's "Premature end of JPEG file") and
- * grey or stale rows.  We treat any error or warning text that
- * ImageInput::geterror() holds after read_image() as a failure.
+ * Truncation: read_image() returns true for a truncated TIFF ("TIFFReadRawStrip
+ * failed") and a truncated JPEG ("Premature end of JPEG file") of
+ * OpenImageIO 2.4.7, with the message only in geterror() (measured on
+ * files cut in half, tests/unit/test_image_io.c).  So any message left in
+ * geterror() after read_image() is a failure.  A truncated PNG is refused
+ * before decoding by walking its chunk headers (png_scan), because
+ * OpenImageIO's PNG read callback leaks a std::string on a short read.
  *
  * Colour space tags (colorspace_tagged).  What OpenImageIO 2.4.7 reports in
  * "oiio:ColorSpace", measured with iinfo -v on files crafted for the purpose:
@@ -31,6 +34,11 @@
  * tagged when it has Exif:ColorSpace 1 or an ICC profile; EXR is tagged
  * (the format defines its values as linear); every other format is tagged
  * when OpenImageIO reports a colour space or an ICC profile at all.
+ *
+ * Writing: the colour space goes out as "oiio:ColorSpace", which the PNG
+ * writer turns into an sRGB chunk ("sRGB") or gAMA 1.0 ("linear"), TIFF
+ * into Exif:ColorSpace 1 ("sRGB" only), and EXR drops.  Dither is our own
+ * 8x8 ordered dither, so output is the same on every run and thread count.
  *
  * Metadata: string attributes.  PNG and EXR store any name; TIFF stores
  * only its own tags, so names TIFF has no tag for are appended to
