@@ -76,34 +76,34 @@ static int grow(void **p, size_t *cap, size_t need, size_t elem_size)
 	return 0;
 }
 
-static uint32_t builder_add_pos(struct builder *b, const double p[3])
+/* Appends one dim-vector (zeros when v is NULL) to a builder array; its index. */
+static uint32_t builder_push(struct builder *b, double **arr, size_t *n, size_t *cap, int dim,
+			     const double *v)
 {
-	if (grow((void **)&b->pos, &b->pos_cap, 3 * (b->npos + 1), sizeof(double))) {
+	if (grow((void **)arr, cap, (size_t)dim * (*n + 1), sizeof(double))) {
 		b->out_of_memory = 1;
 		return 0;
 	}
-	memcpy(b->pos + 3 * b->npos, p, 3 * sizeof(double));
-	return (uint32_t)b->npos++;
+	if (v)
+		memcpy(*arr + (size_t)dim * *n, v, (size_t)dim * sizeof(double));
+	else
+		memset(*arr + (size_t)dim * *n, 0, (size_t)dim * sizeof(double));
+	return (uint32_t)(*n)++;
+}
+
+static uint32_t builder_add_pos(struct builder *b, const double p[3])
+{
+	return builder_push(b, &b->pos, &b->npos, &b->pos_cap, 3, p);
 }
 
 static uint32_t builder_add_uv(struct builder *b, const double uv[2])
 {
-	if (grow((void **)&b->uv, &b->uv_cap, 2 * (b->nuv + 1), sizeof(double))) {
-		b->out_of_memory = 1;
-		return 0;
-	}
-	memcpy(b->uv + 2 * b->nuv, uv, 2 * sizeof(double));
-	return (uint32_t)b->nuv++;
+	return builder_push(b, &b->uv, &b->nuv, &b->uv_cap, 2, uv);
 }
 
 static uint32_t builder_add_normal(struct builder *b)
 {
-	if (grow((void **)&b->normal, &b->normal_cap, 3 * (b->nnormal + 1), sizeof(double))) {
-		b->out_of_memory = 1;
-		return 0;
-	}
-	memset(b->normal + 3 * b->nnormal, 0, 3 * sizeof(double));
-	return (uint32_t)b->nnormal++;
+	return builder_push(b, &b->normal, &b->nnormal, &b->normal_cap, 3, NULL);
 }
 
 /* Adds a triangle and its area-weighted normal to its corners' normals. */
