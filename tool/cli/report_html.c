@@ -534,11 +534,11 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 			"<span class=\"pct\">p99 <b>%s</b></span>",
 			num(a, sizeof(a), m->p1), num(b, sizeof(b), m->p5), num(c, sizeof(c), m->p50),
 			num(d, sizeof(d), m->p95), num(e, sizeof(e), m->p99));
-		fprintf(f, "<div class=\"sub\">as sRGB 8-bit: p1 %d, p50 %d, p99 %d</div>",
+		fprintf(f, "<div class=\"sub\">as sRGB 8-bit: p1 %d, p50 %d, p99 %d",
 			srgb8_of_linear(m->p1), srgb8_of_linear(m->p50), srgb8_of_linear(m->p99));
-		fputs("</td></tr>\n", f);
 		if (m->mean_luminance > 0)
-			fprintf(f, "<div class=\"sub\">mean %s</div>", num(a, sizeof(a), m->mean_luminance));
+			fprintf(f, "; mean %s", num(a, sizeof(a), m->mean_luminance));
+		fputs("</div></td></tr>\n", f);
 		put_row_start(f, "dynamic range");
 		fprintf(f, "%s&#215; (p99 / p1)</td></tr>\n", num(a, sizeof(a), m->dynamic_range));
 	}
