@@ -107,7 +107,7 @@ static void build_run(struct check_run *run)
 	f->m.p50 = 0.05;
 	f->m.p95 = 0.3;
 	f->m.p99 = 0.5;
-	f->m.dynamic_range = 250;
+	f->m.dynamic_range = 1004.3;
 	f->m.mean_luminance = 0.07;
 	f->m.has_dark = 1;
 	f->m.dark_fraction = 0.124;
@@ -250,6 +250,7 @@ static void test_page_content(void)
 	CHECK(strstr(html, "disabled-check-text") == NULL);
 	/* numbers */
 	CHECK(strstr(html, "p1 <b>0.002</b>") != NULL);
+	CHECK(strstr(html, "1004&#215; (p99 / p1)") != NULL);
 	/* IEC 61966-2-1 encodings of 0.002, 0.05, 0.5 */
 	CHECK(strstr(html, "as sRGB 8-bit: p1 7, p50 63, p99 188; mean 0.07</div></td></tr>") != NULL);
 	CHECK(strstr(html, "12.40% of texels below linear 0.0126 (sRGB 29)") != NULL);

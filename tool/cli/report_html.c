@@ -47,11 +47,14 @@ static void put_text(FILE *f, const char *s)
 	}
 }
 
-/* A number for people: three significant digits, a dash when not finite. */
+/* A number for people: three significant digits (whole numbers up to a
+ * billion, not "1e+03"), a dash when not finite. */
 static const char *num(char *buf, size_t size, double v)
 {
 	if (!isfinite(v))
 		snprintf(buf, size, "&#8211;");
+	else if (fabs(v) >= 1000 && fabs(v) < 1e9)
+		snprintf(buf, size, "%.0f", v);
 	else
 		snprintf(buf, size, "%.3g", v);
 	return buf;
