@@ -57,6 +57,8 @@ UNIT_SRC  := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BINS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 BENCH_SRC := $(sort $(wildcard tests/bench/*.c))
 BENCH_BINS:= $(patsubst tests/bench/%.c,$(BUILD)/bench/%,$(BENCH_SRC))
+TOOLS_SRC := $(sort $(wildcard tests/tools/*.c))
+TOOLS_BINS:= $(patsubst tests/tools/%.c,$(BUILD)/tools/%,$(TOOLS_SRC))
 SAMPLE_GEN:= $(BUILD)/samples/make_samples
 
 ifndef V
@@ -83,6 +85,11 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(LIB_OBJS)
 	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
 
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIB_OBJS)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+# helpers the end-to-end tests run (tests/tools/*.c), linked like the unit tests
+$(BUILD)/tools/%: $(BUILD)/obj/tests/tools/%.o $(LIB_OBJS)
 	@mkdir -p $(dir $@)
 	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
 
@@ -131,7 +138,7 @@ test: deps-test
 	@$(MAKE) --no-print-directory all
 	@sh tests/run.sh build/asan
 
-test-bins: $(BUILD)/lightable $(UNIT_BINS) $(SAMPLE_GEN)
+test-bins: $(BUILD)/lightable $(UNIT_BINS) $(TOOLS_BINS) $(SAMPLE_GEN)
 
 # -- benchmarks -------------------------------------------------------------
 bench: deps-bench

@@ -70,7 +70,7 @@ cleanup:
 	return rc;
 }
 
-static int quick_bake(struct map_state *s, float **plane, struct error *err)
+int check_quick_bake(struct map_state *s, float **plane, struct error *err)
 {
 	const struct rule_values *v = s->in->rules;
 	int size = (int)rule_get(v, P_BAKED_AO_BAKE_SIZE);
@@ -128,11 +128,58 @@ int check_ao_plane(struct map_state *s, struct error *err)
 		return 0;
 	}
 	if (in->mesh && in->mesh->corner_uvs && rule_get(in->rules, P_BAKED_AO_QUICK_BAKE) > 0) {
-		if (quick_bake(s, &s->ao, err))
+		if (check_quick_bake(s, &s->ao, err))
 			return -1;
 		snprintf(s->ao_source, sizeof(s->ao_source), "quick bake");
 		return 0;
 	}
 	snprintf(s->ao_error, sizeof(s->ao_error), "no AO map and no mesh (give --ao FILE, --mesh FILE or an .asset)");
+	return 0;
+}
+
+int check_baked_ao(struct map_state *s, struct error *err)
+{
+	struct check_measurements *m = &s->out->m;
+	double max_k = rule_get(s->in->rules, P_BAKED_AO_MAX_K);
+	struct baked_ao_result r;
+	struct error why = ERROR_INIT;
+	struct finding *f;
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+
+	if (!check_enabled(s->in->rules, "baked_ao") || !s->is_color || !s->lum)
+		return 0;
+	if (check_ao_plane(s, err))
+		return -1;
+	if (!s->ao) {
+		if (!check_file_add_finding(s->out, "baked_ao", SEV_INFO, NAN, max_k, "not measured: %s",
+					    s->ao_error))
+			return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+		return 0;
+	}
+	if (measure_baked_ao(s->lum, s->ao, s->w, s->h, s->mask, &r, &why)) {
+		if (why.code == ERR_NOMEM)
+			return error_set(err, why.code, "'%s': %s", s->in->display, why.msg);
+		if (!check_file_add_finding(s->out, "baked_ao", SEV_INFO, NAN, max_k,
+					    "not measured against the %s: %s", s->ao_source, why.msg))
+			return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+		return 0;
+	}
+	m->has_baked_ao = 1;
+	m->baked_ao_k = r.k;
+	m->baked_ao_k_low = r.k_low;
+	m->baked_ao_k_high = r.k_high;
+	m->baked_ao_r = r.r;
+	snprintf(m->baked_ao_source, sizeof(m->baked_ao_source), "%s", s->ao_source);
+	if (isnan(max_k) || r.k <= max_k)
+		return 0;
+	f = check_report(s, "baked_ao", P_BAKED_AO_MAX_K, r.k, max_k, err,
+			 "AO looks multiplied in: diffuse ~ albedo * AO^k with k = %.2f (95%% %.2f to %.2f, r = %.2f, %zu texels, against the %s), limit %.2f; keep AO in its own map (Secret #4)",
+			 r.k, r.k_low, r.k_high, r.r, r.texels, s->ao_source, max_k);
+	if (!f)
+		return err->code ? -1 : 0;
+	/* where AO darkens the map most */
+	for (i = 0; i < n; i++)
+		if (s->mask[i] && s->ao[i] < 1.0f)
+			check_heat(s, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w), 1.0f - s->ao[i]);
 	return 0;
 }

@@ -5,10 +5,13 @@
  *     data or linear);
  *   - a diffuse map's AO has the same aspect (it may be lower resolution,
  *     Secret #4: "can be lower-res");
- *   - their coverage agrees: the texels that hold content in each map
- *     (what is not the border's background colour, or alpha, or the mesh's
- *     UV coverage) overlap, measured as intersection over union on the
- *     diffuse map's grid.  A map filled edge to edge (a scan, a gutter
+ *   - they share the UV layout.  When the mesh is known, the AO map must
+ *     look like the mesh's own AO: its rank correlation with a quick bake
+ *     over the covered texels (an AO map baked for another layout, flipped or
+ *     from another mesh correlates near 0).  Without a mesh, the texels
+ *     that hold content in each map (alpha, or what is not the border's
+ *     background colour) must overlap, as intersection over union on the
+ *     diffuse map's grid; a map filled edge to edge (a scan, a gutter
  *     dilated until islands meet) shows no layout and is not compared.
  */
 #include <math.h>
@@ -91,7 +94,7 @@ static int check_coverage(struct map_state *s, struct error *err)
 	struct finding *f;
 	double agree;
 
-	if (isnan(min_agree) || !s->ao || strcmp(s->ao_source, "quick bake") == 0)
+	if (isnan(min_agree) || !s->ao || strcmp(s->ao_source, "quick bake") == 0 || s->coverage)
 		return 0;
 	mine = malloc(n);
 	theirs = malloc(n);
@@ -99,7 +102,7 @@ static int check_coverage(struct map_state *s, struct error *err)
 		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 		goto cleanup;
 	}
-	if (s->coverage || s->alpha_used) {
+	if (s->alpha_used) {
 		ref = s->mask;
 		have_mine = 1;
 	} else {
@@ -141,6 +144,120 @@ cleanup:
 	return rc;
 }
 
+#define RANK_SAMPLES (1 << 16)	/* texels on a grid: plenty for a rank correlation */
+
+struct ranked { float v; uint32_t i; };
+
+static int compare_ranked(const void *a, const void *b)
+{
+	float x = ((const struct ranked *)a)->v, y = ((const struct ranked *)b)->v;
+
+	return x < y ? -1 : x > y;
+}
+
+/* Ranks of v (ties get their mean rank) into rank. */
+static void ranks(struct ranked *tmp, const float *v, double *rank, size_t n)
+{
+	size_t i, j, k;
+
+	for (i = 0; i < n; i++) {
+		tmp[i].v = v[i];
+		tmp[i].i = (uint32_t)i;
+	}
+	qsort(tmp, n, sizeof(*tmp), compare_ranked);
+	for (i = 0; i < n; i = j) {
+		for (j = i + 1; j < n && tmp[j].v == tmp[i].v; j++)
+			;
+		for (k = i; k < j; k++)
+			rank[tmp[k].i] = 0.5 * (double)(i + j - 1);
+	}
+}
+
+/*
+ * Spearman's rank correlation of a and b over masked texels (on a grid of
+ * at most RANK_SAMPLES): two bakes of one layout agree in order even when
+ * their distances and falloffs differ.  NaN when either is flat.
+ */
+static double rank_correlation(const float *a, const float *b, const uint8_t *mask, size_t n,
+			       size_t *used, struct error *err)
+{
+	size_t i, m = 0, count = 0, step;
+	float *va, *vb;
+	double *ra, *rb, ma, sab = 0, saa = 0, sbb = 0, r = NAN;
+	struct ranked *tmp;
+
+	for (i = 0; i < n; i++)
+		count += mask[i] && isfinite(a[i]) && isfinite(b[i]);
+	step = count > RANK_SAMPLES ? (count + RANK_SAMPLES - 1) / RANK_SAMPLES : 1;
+	va = malloc((count / step + 1) * sizeof(float));
+	vb = malloc((count / step + 1) * sizeof(float));
+	ra = malloc((count / step + 1) * sizeof(double));
+	rb = malloc((count / step + 1) * sizeof(double));
+	tmp = malloc((count / step + 1) * sizeof(*tmp));
+	if (!va || !vb || !ra || !rb || !tmp) {
+		error_set(err, ERR_NOMEM, "out of memory comparing AO maps");
+		goto cleanup;
+	}
+	for (i = 0, count = 0; i < n; i++) {
+		if (!mask[i] || !isfinite(a[i]) || !isfinite(b[i]))
+			continue;
+		if (count++ % step == 0) {
+			va[m] = a[i];
+			vb[m] = b[i];
+			m++;
+		}
+	}
+	*used = m;
+	if (m < 2)
+		goto cleanup;
+	ranks(tmp, va, ra, m);
+	ranks(tmp, vb, rb, m);
+	ma = 0.5 * (double)(m - 1);	/* the mean rank */
+	for (i = 0; i < m; i++) {
+		sab += (ra[i] - ma) * (rb[i] - ma);
+		saa += (ra[i] - ma) * (ra[i] - ma);
+		sbb += (rb[i] - ma) * (rb[i] - ma);
+	}
+	if (saa > 0 && sbb > 0)
+		r = sab / sqrt(saa * sbb);
+cleanup:
+	free(va);
+	free(vb);
+	free(ra);
+	free(rb);
+	free(tmp);
+	return r;
+}
+
+static int check_layout(struct map_state *s, struct error *err)
+{
+	double min_corr = rule_get(s->in->rules, P_PAIRING_MIN_LAYOUT_CORRELATION), r;
+	size_t n = (size_t)s->w * (size_t)s->h, used;
+	float *baked = NULL;
+	struct finding *f;
+
+	if (isnan(min_corr) || !s->ao || !s->coverage || strcmp(s->ao_source, "quick bake") == 0)
+		return 0;
+	if (check_quick_bake(s, &baked, err))
+		return -1;
+	used = 0;
+	r = rank_correlation(s->ao, baked, s->mask, n, &used, err);
+	free(baked);
+	if (err->code)
+		return -1;
+	if (isnan(r)) {
+		check_file_add_finding(s->out, "pairing.layout", SEV_INFO, NAN, min_corr,
+				       "layout not compared: the AO map or the mesh's own AO is flat over the covered texels");
+		return 0;
+	}
+	if (r >= min_corr)
+		return 0;
+	f = check_report(s, "pairing.layout", P_PAIRING_MIN_LAYOUT_CORRELATION, r, min_corr, err,
+			 "the AO map's rank correlation with the mesh's own AO is %.2f over %zu covered texels (limit %.2f): is it baked for another UV layout or mesh?",
+			 r, used, min_corr);
+	return !f && err->code ? -1 : 0;
+}
+
 static int check_aspect(struct map_state *s, struct error *err)
 {
 	double tol = rule_get(s->in->rules, P_PAIRING_ASPECT_TOLERANCE), mine, theirs, off;
@@ -170,7 +287,7 @@ int check_pairing(struct map_state *s, struct error *err)
 		return -1;
 	if (!s->in->ao.path || strcmp(s->in->map_role, "diffuse"))
 		return 0;
-	if (check_aspect(s, err) || check_ao_plane(s, err))
+	if (check_aspect(s, err) || check_ao_plane(s, err) || check_layout(s, err))
 		return -1;
 	return check_coverage(s, err);
 }

@@ -19,6 +19,8 @@ const struct check_def check_table[] = {
 	{ "histogram", check_histogram },
 	{ "darkness", check_darkness },
 	{ "normal_map", check_normal_map },
+	{ "baked_ao", check_baked_ao },
+	{ "sharpness", check_sharpness },
 	{ "pairing", check_pairing },
 };
 const int check_count = (int)(sizeof(check_table) / sizeof(check_table[0]));

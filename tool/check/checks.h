@@ -113,6 +113,8 @@ void check_region(struct finding *f, const struct bbox *b);
 
 /* The AO plane at the map's size: the companion map, else a quick bake. */
 int check_ao_plane(struct map_state *s, struct error *err);
+/* A quick bake of the mesh's AO (the rule's bake_size and bake_samples), at w x h. */
+int check_quick_bake(struct map_state *s, float **plane, struct error *err);
 
 int check_hygiene(struct map_state *s, struct error *err);
 int check_histogram(struct map_state *s, struct error *err);

@@ -36,22 +36,31 @@ int measure_baked_ao(const float *diffuse_lum, const float *ao, int w, int h,
 		     const uint8_t *mask, struct baked_ao_result *out, struct error *err);
 
 /*
- * Effective resolution: the fraction (0..1] of the map's nominal resolution
- * that carries real detail.  A map downsampled by k and upsampled back reads
- * about 1/k; a sharp map reads near 1.  Independent of overall contrast.
+ * Effective resolution: the fraction (0.25..1] of the map's nominal
+ * resolution that carries real detail.  A map downsampled by k and upsampled
+ * back reads about 1/k; a sharp map reads near 1.  Independent of overall
+ * contrast (and offset).  Fails (ERR_FORMAT) on maps under 64x64, NaN/Inf,
+ * masks too small to measure three octaves, and flat maps ("the map is
+ * flat").  Method and validation: docs/measurements.md.
  */
 struct sharpness_result {
 	double effective_resolution;
 	double band_energy[8];	/* energy per octave band, finest first (diagnostic) */
 	int nbands;
+	double blockiness;	/* JPEG 8x8 block-edge steps vs. others; ~1 = none (diagnostic) */
 };
 int measure_sharpness(const float *lum, int w, int h, const uint8_t *mask,
 		      struct sharpness_result *out, struct error *err);
+/* The same for a normal map: bands of its slopes x/z and y/z ('xyz' as below). */
+int measure_normal_sharpness(const float *xyz, int w, int h, const uint8_t *mask,
+			     struct sharpness_result *out, struct error *err);
 
 /*
  * Normal map detail strength: RMS of the finest octave's slope (x/z, y/z of
  * the decoded normal) over masked texels; a normal map blurred or upscaled
- * loses it.  'rgb' is 3-channel decoded (-1..1) normals.
+ * loses it.  'xyz' is 3-channel interleaved decoded (-1..1) normals.  Equals
+ * sqrt(band_energy[0]) of measure_normal_sharpness(), so a caller that wants
+ * both can call that alone.
  */
 int measure_normal_detail(const float *xyz, int w, int h, const uint8_t *mask,
 			  double *strength, struct error *err);

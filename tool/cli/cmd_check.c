@@ -599,8 +599,18 @@ static void run_job(const struct check_ctx *c, const struct job *j, struct check
 	in.rig = j->cast ? &c->rig : NULL;
 	in.threads = threads;
 	if (check_map(&in, out, &err)) {
+		const char *base = strrchr(j->display, '/');
+
 		out->tool_error = exit_for(err.code);
-		snprintf(out->error, sizeof(out->error), "%s", err.msg);
+		/* every error names its file: lower stages may not know it */
+		if (strstr(err.msg, base ? base + 1 : j->display))
+			copy_text(out->error, sizeof(out->error), err.msg);
+		else {
+			char named[sizeof(j->display) + sizeof(err.msg) + 8];
+
+			snprintf(named, sizeof(named), "'%s': %s", j->display, err.msg);
+			copy_text(out->error, sizeof(out->error), named);
+		}
 	}
 }
 

@@ -32,10 +32,12 @@ struct mesh_material {
 struct mesh_topology {
 	size_t source_faces;		/* faces in the file, before triangulation */
 	size_t boundary_edges;		/* edges with one face: open borders */
-	size_t nonmanifold_edges;	/* edges with three or more faces */
+	size_t nonmanifold_edges;	/* edges with three or more faces, or two running it the same way */
 	size_t uv_seam_edges;		/* interior edges whose two sides' UVs differ */
 	size_t degenerate_faces;	/* zero-area triangles in world space (kept in tris) */
 	size_t skipped_faces;		/* faces the file had that could not be kept (reason in loader) */
+	size_t unlinked_faces;		/* triangles kept in tris that OpenMesh's half-edge mesh refused
+				   (non-manifold edge or vertex) */
 };
 
 struct mesh {

@@ -74,9 +74,11 @@ enum rule_type {
 	X(P_NORMAL_MAP_NONFINITE_SEVERITY, "normal_map.nonfinite.severity", RULE_SEVERITY, 0, 3, NAN) \
 	X(P_PAIRING_SEVERITY, "pairing.severity", RULE_SEVERITY, 0, 3, NAN) \
 	X(P_PAIRING_MIN_COVERAGE_AGREEMENT, "pairing.min_coverage_agreement", RULE_NUMBER, 0, 1, NAN) \
+	X(P_PAIRING_MIN_LAYOUT_CORRELATION, "pairing.min_layout_correlation", RULE_NUMBER, -1, 1, NAN) \
 	X(P_PAIRING_ASPECT_TOLERANCE, "pairing.aspect_tolerance", RULE_NUMBER, 0, 1, 0.01) \
 	X(P_PAIRING_COLORSPACE, "pairing.colorspace", RULE_BOOL, 0, 1, 1) \
 	X(P_PAIRING_COVERAGE_SEVERITY, "pairing.coverage.severity", RULE_SEVERITY, 0, 3, NAN) \
+	X(P_PAIRING_LAYOUT_SEVERITY, "pairing.layout.severity", RULE_SEVERITY, 0, 3, NAN) \
 	X(P_PAIRING_ASPECT_SEVERITY, "pairing.aspect.severity", RULE_SEVERITY, 0, 3, NAN) \
 	X(P_PAIRING_COLORSPACE_SEVERITY, "pairing.colorspace.severity", RULE_SEVERITY, 0, 3, NAN) \
 	X(P_CONSISTENCY_SEVERITY, "consistency.severity", RULE_SEVERITY, 0, 3, NAN) \
