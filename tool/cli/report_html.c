@@ -73,27 +73,7 @@ static int srgb8_of_linear(double v)
 	return (int)lround(e * 255.0);
 }
 
-static const char *severity_class(enum severity s)
-{
-	switch (s) {
-	case SEV_ERROR: return "error";
-	case SEV_WARNING: return "warning";
-	case SEV_INFO: return "info";
-	case SEV_OFF: break;
-	}
-	return "off";
-}
-
-static const char *severity_label(enum severity s)
-{
-	switch (s) {
-	case SEV_ERROR: return "error";
-	case SEV_WARNING: return "warning";
-	case SEV_INFO: return "info";
-	case SEV_OFF: break;
-	}
-	return "off";
-}
+/* The severity names ("error", "warning", "info", "off") double as CSS classes. */
 
 static const char *severity_colour(enum severity s)
 {
@@ -287,7 +267,7 @@ static void put_region_boxes(FILE *f, const struct check_file *cf)
 		w = 100.0 * (fd->x1 - fd->x0 + 1) / cf->width;
 		h = 100.0 * (fd->y1 - fd->y0 + 1) / cf->height;
 		fprintf(f, "<span class=\"box %s\" style=\"left:%.2f%%;top:%.2f%%;width:%.2f%%;height:%.2f%%\" title=\"",
-			severity_class(fd->severity), l, t, w, h);
+			severity_name(fd->severity), l, t, w, h);
 		put_text(f, fd->check);
 		fputs("\"></span>", f);
 	}
@@ -613,7 +593,7 @@ static void put_findings(FILE *f, const struct check_file *cf)
 		if (fd->severity == SEV_OFF)
 			continue;
 		fprintf(f, "<tr class=\"finding %s\"><td><span class=\"pill %s\">%s</span></td><td class=\"check\">",
-			severity_class(fd->severity), severity_class(fd->severity), severity_label(fd->severity));
+			severity_name(fd->severity), severity_name(fd->severity), severity_name(fd->severity));
 		put_text(f, fd->check);
 		fputs("</td><td>", f);
 		put_text(f, fd->message);
@@ -833,7 +813,7 @@ static void put_cast(FILE *f, const struct check_run *run)
 	for (i = 0; i < run->ncast; i++) {
 		const struct cast_row *r = &run->cast[i];
 
-		fprintf(f, "<tr class=\"%s\"><td>", severity_class(r->severity));
+		fprintf(f, "<tr class=\"%s\"><td>", severity_name(r->severity));
 		put_text(f, r->asset);
 		fprintf(f, "</td><td class=\"n\">%s</td><td class=\"n\">%s</td><td class=\"n\">%s</td>"
 			"<td class=\"n\">%s</td><td class=\"n\">%s</td><td class=\"n\">%s</td><td>",
@@ -841,8 +821,8 @@ static void put_cast(FILE *f, const struct check_run *run)
 			num(c, sizeof(c), r->direct), num(d, sizeof(d), r->ambient),
 			num(e, sizeof(e), r->direct_ratio), num(g, sizeof(g), r->ambient_ratio));
 		if (r->severity != SEV_OFF && r->verdict[0])
-			fprintf(f, "<span class=\"pill %s\">%s</span> ", severity_class(r->severity),
-				severity_label(r->severity));
+			fprintf(f, "<span class=\"pill %s\">%s</span> ", severity_name(r->severity),
+				severity_name(r->severity));
 		put_text(f, r->verdict[0] ? r->verdict : "consistent with the cast");
 		fputs("</td></tr>\n", f);
 	}
