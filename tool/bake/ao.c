@@ -169,7 +169,8 @@ static void bake_tile(const struct bake_ctx *c, int tx, int ty)
 				continue;
 			{
 				double mean = sum / (double)rays;
-				double var = sum2 / (double)rays - mean * mean;
+				/* unbiased variance; one ray says nothing: take the binary worst case 1/4 */
+				double var = rays > 1 ? (sum2 - (double)rays * mean * mean) / (double)(rays - 1) : 0.25;
 				c->ao[texel] = (float)mean;
 				c->stderr_map[texel] = (float)sqrt(var > 0.0 ? var / (double)rays : 0.0);
 			}
