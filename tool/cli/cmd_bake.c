@@ -337,15 +337,57 @@ static int select_materials(const struct bake_args *a, const struct mesh *m, uin
 	return 0;
 }
 
+/*
+ * image_write() to a claimed temporary, its error naming the user's path:
+ * "cannot write 'ao.xyz': ...", not the hidden temporary's name.
+ */
+static int write_image_as(const char *tmp, const char *path, const struct image *img,
+			  const struct image_write_options *wopt, struct error *err)
+{
+	struct error e = ERROR_INIT;
+	const char *at;
+
+	if (!image_write(tmp, img, wopt, &e))
+		return 0;
+	at = strstr(e.msg, tmp);
+	if (!at)
+		return error_set(err, e.code, "%s", e.msg);
+	return error_set(err, e.code, "%.*s%s%s", (int)(at - e.msg), e.msg, path, at + strlen(tmp));
+}
+
+/*
+ * Before the bake: a 1x1 image of each output's channels and type written to
+ * its temporary, so an extension or --type the format cannot hold fails now.
+ */
+static int probe_outputs(const struct bake_args *a, const char *out_tmp, const char *bent_tmp,
+			 struct error *err)
+{
+	struct image probe;
+	struct image_write_options wopt;
+	int ret;
+
+	memset(&wopt, 0, sizeof(wopt));
+	wopt.type = a->type;
+	if (image_alloc(&probe, 1, 1, 1, err))
+		return -1;
+	ret = write_image_as(out_tmp, a->out_path, &probe, &wopt, err);
+	image_release(&probe);
+	if (ret || !a->bent_path || image_alloc(&probe, 1, 1, 3, err))
+		return ret;
+	ret = write_image_as(bent_tmp, a->bent_path, &probe, &wopt, err);
+	image_release(&probe);
+	return ret;
+}
+
 /* Writes every output to its claimed temporary, then renames them all into place. */
 static int write_outputs(const struct bake_args *a, const struct ao_result *res,
 			 struct image_write_options *wopt, const char *out_tmp,
 			 const char *bent_tmp, struct error *err)
 {
-	if (image_write(out_tmp, &res->ao, wopt, err))
+	if (write_image_as(out_tmp, a->out_path, &res->ao, wopt, err))
 		return -1;
 	wopt->colorspace = "raw";	/* bent normals are data */
-	if (a->bent_path && image_write(bent_tmp, &res->bent, wopt, err))
+	if (a->bent_path && write_image_as(bent_tmp, a->bent_path, &res->bent, wopt, err))
 		return -1;
 	if (fs_commit(out_tmp, a->out_path, err))
 		return -1;
@@ -388,6 +430,10 @@ static int bake_ao_main(int argc, char **argv)
 	/* Claim the outputs now: an unwritable path fails before the bake, not after. */
 	if (fs_temp_sibling(a.out_path, out_tmp, sizeof(out_tmp), &err) ||
 	    (a.bent_path && fs_temp_sibling(a.bent_path, bent_tmp, sizeof(bent_tmp), &err))) {
+		status = cli_fail(&err, EXIT_OUTPUT);
+		goto cleanup;
+	}
+	if (probe_outputs(&a, out_tmp, bent_tmp, &err)) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}

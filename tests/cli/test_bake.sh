@@ -1,0 +1,167 @@
+#!/bin/sh
+# test_bake.sh - 'lightable bake ao' end to end on a scene this script
+# writes: a 4 x 4 floor (material 'floor') under a closed unit box raised
+# 0.5 above it (material 'box'), flat normals, hand-laid UVs on a 32 x 32
+# map in 1/32 steps (so regions of interest are whole texels).  The box's
+# top face shares UV space with the floor: an overlap between materials.
+#
+#   u, v (texels)   floor 2..14 x 2..30; box top 6..10 x 14..18 (on the floor's
+#                   island, over the floor under the box); box sides and bottom
+#                   in 18..28 x 2..18; u 15..16 is gutter on every row.
+#
+# Checks: determinism over --threads, --seed, output formats and types,
+# metadata, --bent-normals, --material (coverage vs occlusion), the overlap
+# warning, --margin, --distance N%, -h, and progress only on a terminal.
+. "$LIGHTABLE_ROOT/tests/cli/lib.sh"
+
+command -v oiiotool >/dev/null && command -v iinfo >/dev/null ||
+	{ fail "oiiotool and iinfo (openimageio-tools) are needed"; finish; exit 1; }
+
+# quad A(xyz) B C D N(xyz) U0 V0 U1 V1: corners A B C D get UVs (u0,v0) (u0,v1)
+# (u1,v1) (u1,v0) in 1/32 units (mirrored in UV, on purpose); triangles ABC, ACD.
+quad() {
+	printf 'v %s %s %s\nv %s %s %s\nv %s %s %s\nv %s %s %s\n' $1 $2 $3 $4 $5 $6 $7 $8 $9 ${10} ${11} ${12}
+	awk -v a="${16}" -v b="${17}" -v c="${18}" -v d="${19}" \
+		'BEGIN { printf "vt %g %g\nvt %g %g\nvt %g %g\nvt %g %g\n", a/32, b/32, a/32, d/32, c/32, d/32, c/32, b/32 }'
+	printf 'vn %s %s %s\n' ${13} ${14} ${15}
+	nq=$((nq + 1)); v=$((4 * nq - 3))
+	printf 'f %d/%d/%d %d/%d/%d %d/%d/%d\n' $v $v $nq $((v + 1)) $((v + 1)) $nq $((v + 2)) $((v + 2)) $nq
+	printf 'f %d/%d/%d %d/%d/%d %d/%d/%d\n' $v $v $nq $((v + 2)) $((v + 2)) $nq $((v + 3)) $((v + 3)) $nq
+}
+nq=0
+{
+	echo 'mtllib scene.mtl'
+	echo 'usemtl floor'
+	quad -2 0 -2  -2 0 2  2 0 2  2 0 -2  0 1 0  2 2 14 30
+	echo 'usemtl box'
+	quad -.5 1.5 -.5  -.5 1.5 .5  .5 1.5 .5  .5 1.5 -.5  0 1 0  6 14 10 18
+	quad .5 .5 -.5  .5 1.5 -.5  .5 1.5 .5  .5 .5 .5  1 0 0  18 2 22 6
+	quad -.5 .5 .5  -.5 1.5 .5  -.5 1.5 -.5  -.5 .5 -.5  -1 0 0  24 2 28 6
+	quad .5 .5 .5  .5 1.5 .5  -.5 1.5 .5  -.5 .5 .5  0 0 1  18 8 22 12
+	quad -.5 .5 -.5  -.5 1.5 -.5  .5 1.5 -.5  .5 .5 -.5  0 0 -1  24 8 28 12
+	quad -.5 .5 -.5  .5 .5 -.5  .5 .5 .5  -.5 .5 .5  0 -1 0  18 14 22 18
+} >scene.obj
+printf 'newmtl floor\nKd 0.8 0.8 0.8\nnewmtl box\nKd 0.5 0.5 0.5\n' >scene.mtl
+
+# Regions of interest, WxH+X+Y with image rows from the top:
+FLOOR_FAR=3x8+3+4	# floor texels 1 to 2 units from the box
+UNDER_BOX=2x2+7+15	# floor under the box, or the box's top face (same UVs)
+SIDE=2x2+19+27		# the box's +x side
+GUTTER=2x32+15+0	# no island on any row
+ALL=32x32+0+0
+# measure FILE: Min, Max and Avg of every region, one oiiotool run, into FILE.stats
+measure() {
+	set -- "$1" $FLOOR_FAR $UNDER_BOX $SIDE $GUTTER $ALL
+	f=$1; shift
+	args=""
+	for r in "$@"; do args="$args --dup --cut $r --printstats --pop"; done
+	oiiotool "$f" $args 2>/dev/null | awk -v rois="$*" '
+		BEGIN { n = split(rois, roi, " "); i = 0 }
+		$1 == "Stats" && $2 == "Min:" { i++; min = $3 }
+		$1 == "Stats" && $2 == "Max:" { max = $3 }
+		$1 == "Stats" && $2 == "Avg:" { print roi[i], min, max, $3 }' >"$f.stats"
+}
+# stat FILE REGION Min|Max|Avg (after measure FILE)
+stat() {
+	awk -v r="$2" -v s="$3" '$1 == r { print s == "Min" ? $2 : s == "Max" ? $3 : $4 }' "$1.stats"
+}
+# cmpf A OP B: floating-point comparison (awk), e.g. cmpf "$x" '>' 0.5
+cmpf() { awk -v a="$1" -v b="$3" "BEGIN { exit !(a $2 b) }"; }
+# hash FILE: the SHA-1 of FILE's pixels, from hashes.txt ('iinfo --hash' of several files)
+hash() { awk -v f="$1" '$1 == f { cur = 1; next } /SHA-1/ && cur { print $2; exit }' hashes.txt; }
+BAKE="bake ao scene.obj --res 32 --samples 64"
+
+# -- help --------------------------------------------------------------------
+"$LIGHTABLE" bake ao -h >help.txt 2>help.err
+check "-h exits 0 with the usage on stdout" test $? = 0
+check "-h names every option" grep -q -- '--bent-normals' help.txt
+check "-h prints nothing on stderr" test ! -s help.err
+
+# -- determinism, threads, seed ----------------------------------------------
+"$LIGHTABLE" $BAKE -o t1.exr --type float --threads 1 --bent-normals bn1.exr 2>t1.err
+check "bake with --threads 1 succeeds" test $? = 0
+"$LIGHTABLE" $BAKE -o t2.exr --type float --threads 2 --bent-normals bn2.exr 2>t2.err
+check "bake with --threads 2 succeeds" test $? = 0
+"$LIGHTABLE" $BAKE -o s7.exr --type float --seed 7 -q 2>s7.err
+iinfo --hash t1.exr t2.exr bn1.exr bn2.exr s7.exr >hashes.txt 2>&1
+h1=$(hash t1.exr)
+check "AO pixels bit-identical for --threads 1 and 2" test -n "$h1" -a "$h1" = "$(hash t2.exr)"
+check "bent normals bit-identical for --threads 1 and 2" test -n "$(hash bn1.exr)" -a "$(hash bn1.exr)" = "$(hash bn2.exr)"
+check "--seed 7 changes the pixels" test -n "$(hash s7.exr)" -a "$(hash s7.exr)" != "$h1"
+measure t1.exr
+# ... but not the estimate: 24 far-floor texels x 64 rays, rms noise 0.036 per texel -> 0.01
+measure s7.exr
+a1=$(stat t1.exr $FLOOR_FAR Avg); a7=$(stat s7.exr $FLOOR_FAR Avg)
+check "--seed 7 gives the same far-floor AO within noise ($a1 vs $a7)" \
+	awk -v a="$a1" -v b="$a7" 'BEGIN { d = a - b; exit !(a != "" && d < 0.03 && d > -0.03) }'
+
+# -- what the runs printed ---------------------------------------------------
+check "overlap between materials is warned about without --material" grep -q "overlap" t1.err
+check "the overlap warning names both materials and suggests --material" \
+	sh -c "grep overlap t1.err | grep floor | grep box | grep -q -- --material"
+cr=$(printf '\r')
+check "no progress when stderr is not a terminal" sh -c "! grep -q 'baking' t1.err && ! grep -q '$cr' t1.err"
+check "stderr holds only the warning and the summary line" test "$(grep -c . t1.err)" -le 2
+check "-q prints nothing but warnings" sh -c "! grep -v 'warning' s7.err | grep -q ."
+
+# -- formats, metadata, bent normals -----------------------------------------
+check "--type float writes a float EXR" sh -c "iinfo t1.exr | grep -q '1 channel, float openexr'"
+iinfo -v t1.exr >meta.txt
+check "metadata records the samples" grep -q 'lightable:samples: "64"' meta.txt
+check "metadata records the bake and seed" sh -c "grep -q 'lightable:bake: \"ao\"' meta.txt && grep -q 'lightable:seed: \"0\"' meta.txt"
+check "metadata records distance, falloff, backfaces, margin" \
+	sh -c "grep -q 'lightable:distance: \"0\"' meta.txt && grep -q 'lightable:falloff: \"none\"' meta.txt &&
+	       grep -q 'lightable:backfaces: \"count\"' meta.txt && grep -q 'lightable:margin: \"16\"' meta.txt"
+check "the AO map is tagged linear" grep -qi 'ColorSpace: "linear"' meta.txt
+check "bent normals: a 3-channel map" sh -c "iinfo bn1.exr | grep -q '3 channel'"
+# blue = 0.5 + z/2 of the mean open direction in tangent space: above 0.5 wherever light comes from above
+nblue=$(oiiotool bn1.exr --ch B --colorcount:eps=0.4999 1.0 2>/dev/null | awk 'NF == 2 { print $1 }')
+check "bent normals: blue > 0.5 on at least 95% of the map ($nblue of 1024)" test "${nblue:-0}" -ge 973
+
+# -- --material: coverage from the selection, occlusion from everything ------
+"$LIGHTABLE" $BAKE -o floor.png --material floor --margin 0 2>floor.err
+check "--material floor bakes" test $? = 0
+measure floor.png
+check "--material floor: no overlap warning" sh -c "! grep -q overlap floor.err"
+check "-o x.png writes a 16-bit PNG" sh -c "iinfo floor.png | grep -q 'uint16 png'"
+check "--material floor: the box's texels are empty" cmpf "$(stat floor.png $SIDE Max)" '==' 0
+check "--material floor: the floor is baked" cmpf "$(stat floor.png $FLOOR_FAR Min)" '>' 0.5
+# a floor point 0.5 under a unit box is shadowed over roughly elevations above 45 degrees: AO ~ 0.5
+ub=$(stat floor.png $UNDER_BOX Avg)
+check "--material floor: the unbaked box still occludes the floor under it ($ub)" \
+	awk -v a="$ub" 'BEGIN { exit !(a != "" && a > 0.3 && a < 0.7) }'
+"$LIGHTABLE" $BAKE -o box.tif --material box --margin 0 -q 2>box.err
+check "--material box bakes" test $? = 0
+measure box.tif
+check "-o x.tif writes a 16-bit TIFF" sh -c "iinfo box.tif | grep -q 'uint16 tiff'"
+check "--material box: the floor's texels are empty" cmpf "$(stat box.tif $FLOOR_FAR Max)" '==' 0
+check "--material box: the box's top face (nothing above it) is open" cmpf "$(stat box.tif $UNDER_BOX Min)" '>' 0.99
+check "--material box: its sides are baked" cmpf "$(stat box.tif $SIDE Min)" '>' 0.3
+
+# -- --margin 0 vs the default 16 --------------------------------------------
+"$LIGHTABLE" $BAKE -o m0.exr --type float --margin 0 -q
+measure m0.exr
+check "--margin 0 leaves the gutter empty" cmpf "$(stat m0.exr $GUTTER Max)" '==' 0
+check "--margin 16 fills the gutter" cmpf "$(stat t1.exr $GUTTER Min)" '>' 0
+check "the margin changes only the gutter" test "$(stat m0.exr $FLOOR_FAR Avg)" = "$(stat t1.exr $FLOOR_FAR Avg)"
+check "with --margin 16 every texel of a 32x32 map is filled" cmpf "$(stat t1.exr $ALL Min)" '>' 0
+
+# -- --distance 10%, as a terminal sees it -----------------------------------
+if command -v script >/dev/null; then
+	script -qec "'$LIGHTABLE' $BAKE -o d10.exr --distance 10%" /dev/null >tty.txt 2>&1
+	check "progress is shown on a terminal" grep -q "baking 'scene.obj': 100%" tty.txt
+else
+	"$LIGHTABLE" $BAKE -o d10.exr --distance 10% 2>/dev/null
+fi
+measure d10.exr
+check "--distance 10% bakes (default type: half EXR)" sh -c "iinfo d10.exr | grep -q '1 channel, half openexr'"
+# the scene's box is 4 x 1.5 x 4: diagonal sqrt(34.25) = 5.85235
+dist=$(iinfo -v d10.exr | sed -n 's/.*lightable:distance: "\(.*\)"/\1/p')
+check "--distance 10% is 10% of the bounding-box diagonal ($dist)" cmpf "${dist:-0}" '>' 0.58522
+check "--distance 10% is 10% of the bounding-box diagonal (upper)" cmpf "${dist:-1}" '<' 0.58525
+# same seed, same rays, shorter: no texel gets darker; the floor under the box gets lighter
+check "a max distance never darkens a texel" cmpf "$(oiiotool d10.exr t1.exr --sub --printstats 2>/dev/null | awk '/Stats Min/ { print $3 }')" '>=' -0.001
+check "a max distance of 0.59 lightens the floor 0.5 under the box" \
+	cmpf "$(stat d10.exr $UNDER_BOX Avg)" '>' "$(awk -v a="$ub" 'BEGIN { print a + 0.1 }')"
+
+finish

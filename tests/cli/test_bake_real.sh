@@ -1,0 +1,91 @@
+#!/bin/sh
+# test_bake_real.sh - 'lightable bake ao' on the real assets in
+# $LIGHTABLE_SHARED/data: the Lee Perry-Smith head and the WaterBottle bake
+# with exactly the warnings their data deserves, and the WaterBottle's bake
+# tracks the professionally baked AO (red channel of its ORM map).
+#
+# The warnings, checked against the OBJs (triangle-pair UV intersection
+# areas and UV-area zeros, computed independently of the tool):
+# - WaterBottle: a bevel ring round the body at v = 0.264-0.266 has an outer
+#   face and an inner face (normals (.65, .71, .27) and (-.65, .71, -.27))
+#   laid on the same UV strip with opposite winding, 160 overlapping pairs:
+#   a real overlap, 175 texels at 256x256.  80 triangles of a flat annulus at
+#   y = -0.0624 are mapped onto the line v = 0.265785: zero UV area.
+# - Head: 512 small overlapping pairs where triangles fold over at the
+#   neck's UV border (u 0.03-0.06 and 0.94-0.97, v 0.013-0.022): 16 texels
+#   at 256x256.  12 triangles at the eye corners (u 0.451 and 0.549,
+#   v 0.2957) have UV area below 1e-12 but real world area.
+# Nothing else (UVs outside [0,1], zero-area triangles, lost faces) is true
+# of these meshes, so nothing else may be printed.
+#
+# The professional map (2048x2048) matches best with back faces ignored:
+# the bottle continues under the rubber sleeve and the cap, whose inner
+# sides face the bottle from behind; counting those hits blackens the
+# bottle's whole UV region (Pearson r 0.30 at 512x512, unlimited distance;
+# 0.82 at best with --distance 1%).  Ignoring back faces, unlimited distance
+# is best (r 0.861 at 512x512, 64 samples; shorter distances and the
+# linear/smooth falloffs all lower it), and the comparison grid matters
+# more than the rays: 128x128 0.887, 256x256 0.873, 1024x1024 0.871,
+# 2048x2048 0.860; supersampling helps (256x256 --supersample 4: 0.884).
+# The residual is the cap: its lower rim is occluded in this mesh 3-6
+# texels (of 512) higher up than in the professional bake, which was made
+# from other geometry.  Shifting the reference by 2 texels either way at
+# 1024x1024 lowers r (0.871 -> 0.860-0.864): the maps are aligned, v = 1
+# on top.  Measured with release and ASan builds alike: r = 0.8837.
+. "$LIGHTABLE_ROOT/tests/cli/lib.sh"
+
+HEAD=$DATA/lee-perry-smith-head/obj/LeePerrySmith.obj
+BOTTLE=$DATA/water-bottle/obj/WaterBottle.obj
+ORM=$DATA/water-bottle/original/glTF/PF_WaterBottle_MR_occlusionRoughnessMetallic.png
+COMPARE=$(dirname "$LIGHTABLE")/tools/ao_compare
+R_MEASURED=0.8837
+R_MARGIN=0.03
+
+for f in "$HEAD" "$BOTTLE" "$ORM"; do
+	[ -r "$f" ] || { fail "missing test asset '$f'"; finish; exit 1; }
+done
+[ -x "$COMPARE" ] || { fail "missing '$COMPARE' (make config=... test-bins)"; finish; exit 1; }
+
+# warnings FILE: the warning lines of a bake's stderr
+warnings() { grep 'warning:' "$1"; }
+# percent FILE: the overlap percentage the overlap warning reports
+percent() { sed -n 's/.*overlapping UV islands on [0-9]* texels (\([0-9.]*\)%.*/\1/p' "$1"; }
+
+# -- the head ----------------------------------------------------------------
+"$LIGHTABLE" bake ao "$HEAD" -o head.exr --res 256 --samples 32 --margin 0 2>head.err
+check "the head bakes" test $? = 0
+check "head: exactly two warnings" test "$(warnings head.err | grep -c .)" = 2
+check "head: the fold-overs at the neck are reported as overlap" \
+	grep -q 'overlapping UV islands on 16 texels' head.err
+check "head: the overlap is small (under 0.1%)" awk -v p="$(percent head.err)" 'BEGIN { exit !(p != "" && p < 0.1) }'
+check "head: the 12 eye-corner triangles with zero UV area are reported" \
+	grep -q "'$HEAD': 12 triangles have zero UV area and were skipped" head.err
+check "head: nothing said about UVs outside [0,1], zero area or lost faces" \
+	sh -c "! grep -q 'outside\|have zero area\|could not be loaded' head.err"
+# a closed, mostly convex head: open almost everywhere (measured 0.898 at 256x256)
+head_mean=$("$COMPARE" "$HEAD" head.exr head.exr | awk '{ print $8 }')
+check "head: mean AO over its texels is plausible ($head_mean)" \
+	awk -v m="$head_mean" 'BEGIN { exit !(m != "" && m > 0.85 && m < 0.95) }'
+
+# -- the bottle --------------------------------------------------------------
+"$LIGHTABLE" bake ao "$BOTTLE" -o bottle.exr --res 256 --samples 64 --supersample 4 \
+	--backfaces ignore 2>bottle.err
+check "the bottle bakes" test $? = 0
+check "bottle: exactly two warnings" test "$(warnings bottle.err | grep -c .)" = 2
+check "bottle: the bevel ring's shared UV strip is reported as overlap" \
+	grep -q 'overlapping UV islands on 175 texels' bottle.err
+check "bottle: the overlap is small (under 1%)" awk -v p="$(percent bottle.err)" 'BEGIN { exit !(p != "" && p < 1) }'
+check "bottle: the 80 annulus triangles with zero UV area are reported" \
+	grep -q "'$BOTTLE': 80 triangles have zero UV area and were skipped" bottle.err
+check "bottle: nothing said about UVs outside [0,1], zero area or lost faces" \
+	sh -c "! grep -q 'outside\|have zero area\|could not be loaded' bottle.err"
+line=$("$COMPARE" "$BOTTLE" bottle.exr "$ORM" 0)
+echo "   bottle vs the professional AO: $line"
+r=$(echo "$line" | awk '{ print $4 }')
+check "bottle: Pearson r against the professional AO $r >= $R_MEASURED - $R_MARGIN" \
+	awk -v r="$r" -v m="$R_MEASURED" -v d="$R_MARGIN" 'BEGIN { exit !(r != "" && r >= m - d) }'
+# the professional map is nearly open (mean 0.92); ours must be too, not just correlated
+check "bottle: mean AO within 0.05 of the professional map's" \
+	sh -c "echo '$line' | awk '{ d = \$8 - \$10; exit !(d < 0.05 && d > -0.05) }'"
+
+finish
