@@ -65,6 +65,7 @@ static void test_load(void)
 		CHECK(!strcmp(m->maps[ASSET_MAP_DIFFUSE].path, want));
 		CHECK(m->maps[ASSET_MAP_DIFFUSE].line == 7);
 		CHECK(!strcmp(m->maps[ASSET_MAP_DIFFUSE].colorspace, "sRGB"));
+		CHECK(m->maps[ASSET_MAP_DIFFUSE].colorspace_line == 10);
 		CHECK(m->maps[ASSET_MAP_DIFFUSE].channel == -1);
 		CHECK(m->maps[ASSET_MAP_AO].channel == 0);
 		CHECK(m->maps[ASSET_MAP_NORMAL].path[0] == '\0');

@@ -94,7 +94,7 @@ int check_normal_map(struct map_state *s, struct error *err)
 	if (counted && !isnan(max_neg) && m->normal_negative_blue_fraction > max_neg) {
 		f = check_report(s, "normal_map.blue", P_NORMAL_MAP_MAX_NEGATIVE_BLUE,
 				 m->normal_negative_blue_fraction, max_neg, err,
-				 "%.2f%% of texels have negative blue (z < 0, limit %.2f%%): tangent-space normals point out of the surface",
+				 "%.2f%% of texels have negative blue (z < 0, limit %.2f%%): tangent-space normals must point out of the surface",
 				 100.0 * m->normal_negative_blue_fraction, 100.0 * max_neg);
 		if (!f && err->code)
 			return -1;

@@ -405,7 +405,7 @@ static int add_asset_maps(struct check_ctx *c, const struct asset *as, const cha
 				if (map->colorspace[0]) {
 					snprintf(j->colorspace, sizeof(j->colorspace), "%s", map->colorspace);
 					snprintf(j->colorspace_from, sizeof(j->colorspace_from), "%s:%d",
-						 display, map->line);
+						 display, map->colorspace_line);
 				} else if (c->args->colorspace) {
 					snprintf(j->colorspace, sizeof(j->colorspace), "%s", c->args->colorspace);
 					snprintf(j->colorspace_from, sizeof(j->colorspace_from), "--colorspace");

@@ -170,6 +170,7 @@ static int map_key(struct load_ctx *c, struct asset_map *map, const char *sub, c
 			return error_set(err, ERR_FORMAT, "%s:%d: bad colour space name '%s'",
 					 path, line, value);
 		snprintf(map->colorspace, sizeof(map->colorspace), "%s", value);
+		map->colorspace_line = line;
 		return 0;
 	}
 	return error_set(err, ERR_FORMAT, "%s:%d: unknown key '%s' (a map takes .channel, .colorspace)",

@@ -49,6 +49,7 @@ struct asset_map {
 	int channel;			/* 0..3 for a packed map, -1 = all channels */
 	char colorspace[64];		/* "" = not given */
 	int line;			/* line of the key that named it */
+	int colorspace_line;		/* line of MAP.colorspace, 0 = not given */
 };
 
 struct asset_param {			/* a model.* key, for render */

@@ -1,0 +1,194 @@
+#!/bin/sh
+# test_check.sh - 'lightable check' end to end on the real maps of
+# ../shared/data: a clean scan passes, maps made unlightable, blurry, with AO
+# multiplied in, or with broken normals are flagged with their numbers; the
+# JSON and JUnit reports parse; bad input gives one-line errors naming the
+# file while the other files are still checked; a made-up cast with Chloe's
+# and Drake's problems is called out side by side.
+. "$LIGHTABLE_ROOT/tests/cli/lib.sh"
+L=$LIGHTABLE
+LPS=$DATA/lee-perry-smith-head
+COL=$LPS/original/Map-COL.jpg
+NRM=$LPS/original/Infinite-Level_02_Tangent_SmoothUV.jpg
+OBJ=$LPS/obj/LeePerrySmith.obj
+export OMP_NUM_THREADS=2
+
+# json_get FILE EXPR: prints a Python expression over the parsed report 'r'
+json_get() {
+	python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print($2)" "$1"
+}
+
+# ---- a clean map passes; a darkened copy is unlightable ------------------
+"$L" check "$COL" >out.txt 2>err.txt
+rc=$?
+check "Map-COL.jpg passes (exit 0)" [ "$rc" = 0 ]
+check "summary line counts 1 file, 0 errors" grep -q '^lightable check: 1 file, 0 errors' out.txt
+
+# 8-bit values x0.15: linear ~0.36 becomes ~0.009, below the talk's 0.0126
+oiiotool "$COL" --mulc 0.15 -o dark_col.png 2>/dev/null
+"$L" check dark_col.png "$COL" >out.txt 2>err.txt
+rc=$?
+check "darkened map: exit 1" [ "$rc" = 1 ]
+check "darkened map: 'file: error: darkness:' with the fraction and the limit" \
+	grep -q '^dark_col.png: error: darkness: [0-9.]*% of texels are below linear 0.0126 (limit 5.0%)' out.txt
+check "darkened map: the finding says which rule" grep -q 'darkness.*\[rule diffuse, default.rules:[0-9]*\]' out.txt
+check "the clean map in the same run has no finding" sh -c "! grep -q 'Map-COL.jpg: error' out.txt"
+
+# ---- JSON ---------------------------------------------------------------
+"$L" check --format json dark_col.png "$COL" >report.json 2>err.txt
+check "json: parses" python3 -m json.tool report.json >/dev/null
+check "json: files[] with path, role, measurements, findings" \
+	test "$(json_get report.json "' '.join(f['path'] + ':' + f['role'] for f in r['files'])")" = "dark_col.png:diffuse $COL:diffuse"
+check "json: linear percentiles p1 <= p5 <= p50 <= p95 <= p99" \
+	test "$(json_get report.json "all(0 < p['p1'] <= p['p5'] <= p['p50'] <= p['p95'] <= p['p99'] < 1 for p in (f['measurements']['linear_percentiles'] for f in r['files']))")" = True
+check "json: Map-COL median is that of a bright scan (0.30..0.45)" \
+	test "$(json_get report.json "0.30 < r['files'][1]['measurements']['linear_percentiles']['p50'] < 0.45")" = True
+check "json: the darkened map is mostly below the level, the scan not at all" \
+	test "$(json_get report.json "r['files'][0]['measurements']['dark_fraction'] > 0.9 and r['files'][1]['measurements']['dark_fraction'] < 0.001")" = True
+check "json: baked_ao_k and effective_resolution are null when not measured" \
+	test "$(json_get report.json "[r['files'][1]['measurements'][k] for k in ('baked_ao_k', 'effective_resolution')]")" = "[None, None]"
+check "json: the darkness finding carries value, threshold, severity" \
+	test "$(json_get report.json "[(d['check'], d['severity'], d['threshold'], d['value'] > 0.9) for d in r['files'][0]['findings'] if d['check'] == 'darkness']")" = "[('darkness', 'error', 0.05, True)]"
+check "json: summary counts the error" test "$(json_get report.json "r['summary']['errors']")" = 1
+
+# the report does not depend on the thread count
+"$L" check --format json --threads 1 dark_col.png "$COL" >report1.json 2>/dev/null
+check "json: --threads 1 and 2 give the same report" cmp -s report.json report1.json
+
+# ---- JUnit --------------------------------------------------------------
+"$L" check --format junit dark_col.png "$COL" >report.xml 2>err.txt
+check "junit: well-formed XML, one testcase per file, one failure" \
+	test "$(python3 -c "
+import sys, xml.dom.minidom as m
+d = m.parse(sys.argv[1])
+print(len(d.getElementsByTagName('testcase')), len(d.getElementsByTagName('failure')),
+      d.getElementsByTagName('failure')[0].getAttribute('type'))" report.xml)" = "2 1 darkness"
+
+# ---- bad input: one line naming the file, exit >= 2, others still checked --
+head -c 20000 "$COL" >trunc_col.jpg
+expect_error "truncated image" "trunc_col.jpg" "" -- check trunc_col.jpg "$COL"
+check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+
+# a PNG whose header claims 100000 x 100000 pixels (and holds 3 bytes)
+python3 - <<'EOF'
+import struct, zlib
+def chunk(t, d):
+    return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+ihdr = struct.pack('>IIBBBBB', 100000, 100000, 8, 2, 0, 0, 0)
+open('huge_col.png', 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', ihdr) +
+    chunk(b'IDAT', zlib.compress(b'\0\0\0')) + chunk(b'IEND', b''))
+EOF
+expect_error "100000x100000 header refused by --max-pixels" "huge_col.png" "" -- check --max-pixels 16777216 huge_col.png "$COL"
+check "huge header: the message names the limit" grep -q '100000' stderr.txt
+check "huge header: the other file is still reported" grep -q '^lightable check: 2 files' stdout.txt
+
+cat >badspace.asset <<EOF
+[asset]
+name = badspace
+[material head]
+role = face
+diffuse = $COL
+diffuse.colorspace = NoSuchSpace
+normal = $NRM
+EOF
+expect_error "unknown colour space name in an asset" "NoSuchSpace" "" -- check badspace.asset
+check "unknown colour space: names the map and the asset line" grep -q "Map-COL.jpg.*badspace.asset:6" stderr.txt
+check "unknown colour space: the normal map is still checked" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+expect_error "unknown --colorspace" "no-such-space" "" -- check --colorspace no-such-space "$COL"
+
+oiiotool "$NRM" --ch R -o grey_normal.png 2>/dev/null
+expect_error "normal map with one channel" "grey_normal.png" "" -- check grey_normal.png "$COL"
+check "one-channel normal map: says what it needs" grep -q 'needs 3 channels (RGB), the file has 1' stderr.txt
+check "one-channel normal map: one line" test "$(grep -c . stderr.txt)" = 1
+
+printf '[rule diffuse]\nrole = diffuse\ndarkness.level 0.01\n' >syntax.rules
+expect_error "rule file syntax error gives file:line" "syntax.rules:3:" "" -- check --rules syntax.rules "$COL"
+printf '[rule diffuse]\nrole = diffuse\ndarkness.lvl = 0.01\n' >typo.rules
+expect_error "rule file unknown key gives file:line" "typo.rules:3: unknown key 'darkness.lvl'" "" -- check --rules typo.rules "$COL"
+
+cat >missing.asset <<EOF
+[asset]
+name = missing
+[material head]
+role = face
+diffuse = no_such_col.png
+normal = $NRM
+EOF
+expect_error "missing map in an asset" "missing.asset:5: cannot open diffuse map 'no_such_col.png'" "" -- check missing.asset
+check "missing map: the normal map is still checked" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+
+# ---- normal maps ----------------------------------------------------------
+# blue 0 decodes to z = -1: every texel points into the surface; blue 0.5
+# decodes to z = 0 with small x, y: vectors far shorter than 1
+oiiotool "$NRM" --resize 256x256 --ch R,G,B=0 -o flat_normal.png 2>/dev/null
+oiiotool "$NRM" --resize 256x256 --ch R,G,B=0.5 -o short_normal.png 2>/dev/null
+"$L" check --format json flat_normal.png short_normal.png "$NRM" >normal.json 2>err.txt
+rc=$?
+check "broken normal maps: exit 1" [ "$rc" = 1 ]
+check "normal map with negative blue: normal_map.blue is an error" \
+	test "$(json_get normal.json "[d['check'] for d in r['files'][0]['findings'] if d['severity'] == 'error']")" = "['normal_map.blue']"
+check "normal map of short vectors: normal_map.length is an error" \
+	test "$(json_get normal.json "[d['check'] for d in r['files'][1]['findings'] if d['severity'] == 'error']")" = "['normal_map.length']"
+check "the real tangent map decodes to unit length (mean 0.97..1.01), under 0.01% negative blue, no error" \
+	test "$(json_get normal.json "(lambda f: 0.97 < f['measurements']['normal_mean_length'] < 1.01 and f['measurements']['normal_negative_blue_fraction'] < 1e-4 and not [d for d in f['findings'] if d['severity'] == 'error'])(r['files'][2])")" = True
+
+# ---- an asset: face maps, baked AO, blur (256 px copies keep it quick) ----
+oiiotool "$COL" --resize 256x256 -o col256.png 2>/dev/null
+oiiotool "$NRM" --resize 256x256 -o nrm256.png 2>/dev/null
+oiiotool "$COL" --resize 256x256 --resize 1024x1024 -o soft_col.png 2>/dev/null
+"$L" bake ao "$OBJ" -o lps_ao.png --res 256 --samples 32 --margin 4 -q 2>/dev/null
+# AO multiplied into the diffuse, in linear light (k = 1)
+oiiotool col256.png --colorconvert sRGB linear lps_ao.png --ch 0,0,0 --mul \
+	--colorconvert linear sRGB -o col_ao.png 2>/dev/null
+asset() { # NAME DIFFUSE AO (paths absolute or relative to here)
+	case $2 in /*) d=$2 ;; *) d=$PWD/$2 ;; esac
+	cat >"$1.asset" <<EOF
+[asset]
+mesh = $OBJ
+[material Material.002]
+role = face
+diffuse = $d
+normal = $PWD/nrm256.png
+ao = $PWD/$3
+EOF
+}
+# the sharpness part at the scan's own 1024 px, where its number was validated
+asset head "$COL" lps_ao.png
+asset baked col_ao.png lps_ao.png
+asset soft soft_col.png lps_ao.png
+"$L" check --format json head.asset baked.asset soft.asset >asset.json 2>err.txt
+rc=$?
+check "assets: exit 1 (findings), no tool error" sh -c "[ $rc = 1 ] && [ ! -s err.txt ]"
+check "assets: maps carry their roles from the asset" \
+	test "$(json_get asset.json "' '.join(f['role'] + '/' + f['material_role'] for f in r['files'][:3])")" = "diffuse/face normal/face ao/face"
+check "baked AO: the clean head measures k < 0.25 and passes" \
+	test "$(json_get asset.json "(lambda f: f['measurements']['baked_ao_k'] < 0.25 and not [d for d in f['findings'] if d['check'] == 'baked_ao'])(r['files'][0])")" = True
+check "baked AO: AO multiplied in measures k within 0.2 of 1 and is an error" \
+	test "$(json_get asset.json "(lambda f: abs(f['measurements']['baked_ao_k'] - 1) < 0.2 and [d['severity'] for d in f['findings'] if d['check'] == 'baked_ao'] == ['error'])(r['files'][3])")" = True
+check "baked AO: the source is the asset's AO map" \
+	test "$(json_get asset.json "r['files'][3]['measurements']['baked_ao_source']")" = "asset ao map"
+check "blur: the sharp face map passes, the 4x upscaled one is flagged" \
+	test "$(json_get asset.json "[bool([d for d in r['files'][i]['findings'] if d['check'] == 'sharpness' and d['severity'] == 'error']) for i in (0, 6)]")" = "[False, True]"
+check "blur: the upscaled map's effective resolution is far below the sharp one's" \
+	test "$(json_get asset.json "r['files'][6]['measurements']['effective_resolution'] < 0.6 * r['files'][0]['measurements']['effective_resolution']")" = True
+check "pairing: the head's own AO matches its mesh's layout" \
+	test "$(json_get asset.json "[d['check'] for d in r['files'][0]['findings'] if d['check'].startswith('pairing')]")" = "[]"
+
+# ---- a cast: Chloe's direct too high and ambient too low, Drake the reverse -
+oiiotool col256.png --mulc 1.27 -o chloe_col.png 2>/dev/null	# ~1.7x linear albedo
+oiiotool col256.png --mulc 0.79 -o drake_col.png 2>/dev/null	# ~0.6x
+oiiotool lps_ao.png --mulc 0.35 -o base_ao.png 2>/dev/null
+oiiotool lps_ao.png --mulc 0.10 -o chloe_ao.png 2>/dev/null
+asset neutral col256.png base_ao.png
+asset chloe chloe_col.png chloe_ao.png
+asset drake drake_col.png lps_ao.png
+"$L" check -v --cast neutral.asset chloe.asset drake.asset >cast.txt 2>err.txt
+check "cast: chloe's direct too high and ambient too low" \
+	grep -q '^chloe.asset: info: cast: .*direct too high (.*) and ambient too low' cast.txt
+check "cast: drake's direct too low and ambient too high" \
+	grep -q '^drake.asset: info: cast: .*direct too low (.*) and ambient too high' cast.txt
+check "cast: the neutral asset is not an outlier" sh -c "grep '^neutral.asset: info: cast:' cast.txt | grep -vq 'too'"
+check "cast: the outliers are warnings on their diffuse maps, naming AO" \
+	test "$(grep -c 'col.png: warning: consistency: .*AO is off' cast.txt)" = 2
+
+finish
