@@ -46,22 +46,25 @@ for f in "$HEAD" "$BOTTLE" "$ORM"; do
 done
 [ -x "$COMPARE" ] || { fail "missing '$COMPARE' (make config=... test-bins)"; finish; exit 1; }
 
-# warnings FILE: the warning lines of a bake's stderr
-warnings() { grep 'warning:' "$1"; }
-# percent FILE: the overlap percentage the overlap warning reports
-percent() { sed -n 's/.*overlapping UV islands on [0-9]* texels (\([0-9.]*\)%.*/\1/p' "$1"; }
+# expect_warnings NAME MESH ERR OVERLAP_TEXELS MAX_PERCENT ZERO_UV_TRIS: the bake's
+# stderr warns of exactly the overlap and the zero-UV-area triangles, nothing else
+expect_warnings() {
+	name=$1; mesh=$2; err=$3
+	check "$name: exactly two warnings" test "$(grep -c 'warning:' "$err")" = 2
+	check "$name: $4 texels of overlap reported" grep -q "overlapping UV islands on $4 texels" "$err"
+	p=$(sed -n 's/.*overlapping UV islands on [0-9]* texels (\([0-9.]*\)%.*/\1/p' "$err")
+	check "$name: the overlap is small ($p%, under $5%)" awk -v p="$p" -v m="$5" 'BEGIN { exit !(p != "" && p < m) }'
+	check "$name: the $6 triangles with zero UV area are reported" \
+		grep -q "'$mesh': $6 triangles have zero UV area and were skipped" "$err"
+	check "$name: nothing said about UVs outside [0,1], zero area or lost faces" \
+		sh -c "! grep -q 'outside\|have zero area\|could not be loaded' '$err'"
+}
 
 # -- the head ----------------------------------------------------------------
 "$LIGHTABLE" bake ao "$HEAD" -o head.exr --res 256 --samples 32 --margin 0 2>head.err
 check "the head bakes" test $? = 0
-check "head: exactly two warnings" test "$(warnings head.err | grep -c .)" = 2
-check "head: the fold-overs at the neck are reported as overlap" \
-	grep -q 'overlapping UV islands on 16 texels' head.err
-check "head: the overlap is small (under 0.1%)" awk -v p="$(percent head.err)" 'BEGIN { exit !(p != "" && p < 0.1) }'
-check "head: the 12 eye-corner triangles with zero UV area are reported" \
-	grep -q "'$HEAD': 12 triangles have zero UV area and were skipped" head.err
-check "head: nothing said about UVs outside [0,1], zero area or lost faces" \
-	sh -c "! grep -q 'outside\|have zero area\|could not be loaded' head.err"
+# the fold-overs at the neck; the eye-corner triangles
+expect_warnings head "$HEAD" head.err 16 0.1 12
 # a closed, mostly convex head: open almost everywhere (measured 0.898 at 256x256)
 head_mean=$("$COMPARE" "$HEAD" head.exr head.exr | awk '{ print $8 }')
 check "head: mean AO over its texels is plausible ($head_mean)" \
@@ -71,14 +74,8 @@ check "head: mean AO over its texels is plausible ($head_mean)" \
 "$LIGHTABLE" bake ao "$BOTTLE" -o bottle.exr --res 256 --samples 64 --supersample 4 \
 	--backfaces ignore 2>bottle.err
 check "the bottle bakes" test $? = 0
-check "bottle: exactly two warnings" test "$(warnings bottle.err | grep -c .)" = 2
-check "bottle: the bevel ring's shared UV strip is reported as overlap" \
-	grep -q 'overlapping UV islands on 175 texels' bottle.err
-check "bottle: the overlap is small (under 1%)" awk -v p="$(percent bottle.err)" 'BEGIN { exit !(p != "" && p < 1) }'
-check "bottle: the 80 annulus triangles with zero UV area are reported" \
-	grep -q "'$BOTTLE': 80 triangles have zero UV area and were skipped" bottle.err
-check "bottle: nothing said about UVs outside [0,1], zero area or lost faces" \
-	sh -c "! grep -q 'outside\|have zero area\|could not be loaded' bottle.err"
+# the bevel ring's shared UV strip; the flat annulus mapped onto a line
+expect_warnings bottle "$BOTTLE" bottle.err 175 1 80
 line=$("$COMPARE" "$BOTTLE" bottle.exr "$ORM" 0)
 echo "   bottle vs the professional AO: $line"
 r=$(echo "$line" | awk '{ print $4 }')

@@ -186,17 +186,20 @@ static void matches_reference(void)
 			mismatched_flags, mismatched_values, worst, touched);
 }
 
-/* Transposes (or mirrors left-right) a w x h image of ch channels into out (h x w, or w x h). */
+/* Where texel (x, y) of a w x h image goes when transposed (to h x w) or mirrored left-right. */
+static size_t remap_index(int x, int y, int w, int h, int transpose)
+{
+	return transpose ? (size_t)x * h + y : (size_t)y * w + (w - 1 - x);
+}
+
 static void remap(const float *in, int w, int h, int ch, int transpose, float *out)
 {
 	int x, y, c;
 
 	for (y = 0; y < h; y++)
 		for (x = 0; x < w; x++)
-			for (c = 0; c < ch; c++) {
-				size_t dst = transpose ? ((size_t)x * h + y) : ((size_t)y * w + (w - 1 - x));
-				out[dst * ch + c] = in[((size_t)y * w + x) * ch + c];
-			}
+			for (c = 0; c < ch; c++)
+				out[remap_index(x, y, w, h, transpose) * ch + c] = in[((size_t)y * w + x) * ch + c];
 }
 
 static void remap_mask(const uint8_t *in, int w, int h, int transpose, uint8_t *out)
@@ -205,7 +208,7 @@ static void remap_mask(const uint8_t *in, int w, int h, int transpose, uint8_t *
 
 	for (y = 0; y < h; y++)
 		for (x = 0; x < w; x++)
-			out[transpose ? ((size_t)x * h + y) : ((size_t)y * w + (w - 1 - x))] = in[(size_t)y * w + x];
+			out[remap_index(x, y, w, h, transpose)] = in[(size_t)y * w + x];
 }
 
 static void independent_of_traversal_order(void)
