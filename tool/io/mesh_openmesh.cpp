@@ -17,11 +17,13 @@
  *    texcoords are rotated by one corner, because add_face_texcoords() looks
  *    for the original vertex in the copied face.
  *  - TriMesh triangulates an OBJ polygon before its texcoords are set and
- *    then writes all n texcoords around the last triangle only.
+ *    then writes all n texcoords around the last triangle only; the other
+ *    triangles keep uninitialised values (NaN, for a quad, here).
  * The recorder keeps what the reader hands over (vertex handles, texcoords
  * and normals per corner, in file order) and builds no faces, so every face
  * keeps its own corners.  OM files restore connectivity directly, so they
- * are read into a PolyMesh and walked.
+ * are read into a PolyMesh and walked (per-vertex UVs and normals only:
+ * OpenMesh does not report whether an OM file had halfedge texcoords).
  *
  * Why the OBJ file is also scanned here, line by line, although OpenMesh
  * parses it: OpenMesh keeps no material names (a usemtl name only selects a
@@ -37,17 +39,19 @@
  * vertices after OpenMesh's removal of repeated ones), so the two can never
  * drift apart silently.  The MTL is scanned for newmtl and map_Kd only,
  * because OpenMesh's texture table keeps map_Kd's option flags inside the
- * file name and restarts its ids for each mtllib line.  Binary STL is
- * checked for non-finite floats first: OpenMesh's STL vertex map compares
- * with a tolerance, and NaN compares equal to every vertex there.
+ * file name and restarts its ids for each mtllib line.  STL is checked
+ * for non-finite vertices first (OpenMesh's STL vertex map compares with a
+ * tolerance, and NaN compares equal to every vertex there), and ASCII PLY
+ * for "nan"/"inf" words (they fail the stream and zero every later value).
  *
  * Kept, counted and refused:
  *  - faces with fewer than three distinct vertices (OpenMesh drops them):
  *    topo.skipped_faces; repeated vertices in a bigger face are removed as
  *    OpenMesh does (first occurrence kept).
- *  - faces OpenMesh's half-edge mesh cannot hold are kept in tris; their
- *    edges count as non-manifold (topo.nonmanifold_edges) and the faces in
- *    topo.unlinked_faces.
+ *  - faces OpenMesh's half-edge mesh cannot hold are kept in tris and
+ *    counted in topo.unlinked_faces; every edge is counted with all its
+ *    faces, so an edge with three or more, or two running it the same way,
+ *    is one of topo.nonmanifold_edges.
  *  - zero-area triangles are kept and counted (topo.degenerate_faces).
  *  - refused with the file named (and the line, for OBJ): missing or
  *    unreadable files, binary junk in an OBJ, malformed or non-finite
