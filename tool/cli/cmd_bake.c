@@ -300,9 +300,9 @@ static void warn_topology(const struct bake_args *a, const struct mesh *m, const
 		cli_warning("'%s': %zu faces could not be loaded", mesh, m->topo.skipped_faces);
 	if (cli_verbosity >= 2)
 		fprintf(stderr, "'%s': %zu vertices, %zu triangles, %d materials; %zu boundary, %zu non-manifold, "
-			"%zu UV-seam edges; %zu texels covered\n", mesh, m->nverts, m->ntris, m->nmaterials,
-			m->topo.boundary_edges, m->topo.nonmanifold_edges, m->topo.uv_seam_edges,
-			st->covered_texels);
+			"%zu UV-seam edges; %zu faces outside the half-edge mesh; %zu texels covered\n", mesh,
+			m->nverts, m->ntris, m->nmaterials, m->topo.boundary_edges, m->topo.nonmanifold_edges,
+			m->topo.uv_seam_edges, m->topo.unlinked_faces, st->covered_texels);
 }
 
 /* Selected triangles for --material; NULL selection = all. */
