@@ -170,10 +170,11 @@ int check_baked_ao(struct map_state *s, struct error *err)
 	m->baked_ao_k_high = r.k_high;
 	m->baked_ao_r = r.r;
 	snprintf(m->baked_ao_source, sizeof(m->baked_ao_source), "%s", s->ao_source);
-	if (isnan(max_k) || r.k <= max_k)
+	/* flagged only when even the low end of the 95% interval is above the limit */
+	if (isnan(max_k) || r.k_low <= max_k)
 		return 0;
 	f = check_report(s, "baked_ao", P_BAKED_AO_MAX_K, r.k, max_k, err,
-			 "AO looks multiplied in: diffuse ~ albedo * AO^k with k = %.2f (95%% %.2f to %.2f, r = %.2f, %zu texels, against the %s), limit %.2f; keep AO in its own map (Secret #4)",
+			 "AO looks multiplied in: diffuse ~ albedo * AO^k with k = %.2f (95%% %.2f to %.2f, r = %.2f, %zu texels, against the %s), above %.2f with 95%% confidence; keep AO in its own map (Secret #4)",
 			 r.k, r.k_low, r.k_high, r.r, r.texels, s->ao_source, max_k);
 	if (!f)
 		return err->code ? -1 : 0;
