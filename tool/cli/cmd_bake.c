@@ -284,7 +284,7 @@ static void warn_topology(const struct bake_args *a, const struct mesh *m, const
 				    r->overlap_texels, pct);
 		else
 			cli_warning("'%s': overlapping UV islands on %zu texels (%.2f%%, within texels x %d-%d, "
-				    "y %d-%d: mirrored or stacked UVs?); the lowest-numbered triangle wins each texel", mesh, r->overlap_texels,
+				    "y %d-%d: mirrored, stacked or folded UVs?); the lowest-numbered triangle wins each texel", mesh, r->overlap_texels,
 				    pct, r->overlap_x0, r->overlap_x1, r->overlap_y0, r->overlap_y1);
 	}
 	if (st->raster.outside_tris)
