@@ -100,18 +100,7 @@ static void trace_sample(const struct bake_ctx *c, const struct sample_point *sp
 			d = v3_add(v3_add(v3_scale(sp->tp.t, x), v3_scale(sp->tp.b, y)), v3_scale(sp->tp.ns, z));
 			dirs[i] = d;
 			o = v3_dot(d, sp->tp.ng) >= 0.0f ? sp->above : sp->below;
-			r->org_x = o.x;
-			r->org_y = o.y;
-			r->org_z = o.z;
-			r->tnear = 0.0f;
-			r->dir_x = d.x;
-			r->dir_y = d.y;
-			r->dir_z = d.z;
-			r->time = 0.0f;
-			r->tfar = c->max_t;
-			r->mask = 0xFFFFFFFFU;
-			r->id = sp->tp.tri;
-			r->flags = 0;
+			ray_set(r, o, d, c->max_t, sp->tp.tri);
 			if (want_t) {
 				hits[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
 				hits[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;

@@ -39,6 +39,24 @@ int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
 		   const struct ray_scene_options *opt, struct error *err);
 void ray_scene_release(struct ray_scene *rs);
 
+/* Fills an Embree ray from o along d (unit) up to tfar, skipping triangle origin_tri. */
+static inline void ray_set(struct RTCRay *r, struct vec3 o, struct vec3 d, float tfar,
+			   unsigned origin_tri)
+{
+	r->org_x = o.x;
+	r->org_y = o.y;
+	r->org_z = o.z;
+	r->tnear = 0.0f;
+	r->dir_x = d.x;
+	r->dir_y = d.y;
+	r->dir_z = d.z;
+	r->time = 0.0f;
+	r->tfar = tfar;
+	r->mask = 0xFFFFFFFFU;
+	r->id = origin_tri;
+	r->flags = 0;
+}
+
 /*
  * Rays in streams of up to RAY_STREAM: occluded rays come back with
  * tfar = -inf (Embree's convention); intersect fills hit.geomID/primID/t.
