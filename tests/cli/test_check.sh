@@ -132,6 +132,50 @@ check "normal map of short vectors: normal_map.length is an error" \
 check "the real tangent map decodes to unit length (mean 0.97..1.01), under 0.01% negative blue, no error" \
 	test "$(json_get normal.json "(lambda f: 0.97 < f['measurements']['normal_mean_length'] < 1.01 and f['measurements']['normal_negative_blue_fraction'] < 1e-4 and not [d for d in f['findings'] if d['severity'] == 'error'])(r['files'][2])")" = True
 
+# ---- hygiene -------------------------------------------------------------
+oiiotool --pattern constant:color=0.5,0.5,0.5 64x64 3 --fill:color=0,0,0 8x8+4+4 --powc -1 \
+	-d float -o inf_col.exr 2>/dev/null	# 1/0: an 8x8 block of Inf
+oiiotool --pattern constant:color=0.5,0.5,0.5 100x60 3 -o odd_col.png 2>/dev/null
+"$L" check --format json inf_col.exr odd_col.png >hygiene.json 2>err.txt
+rc=$?
+check "hygiene: Inf texels are an error (exit 1)" [ "$rc" = 1 ]
+check "hygiene: 64 Inf texels, boxed at x 4-11, y 4-11" \
+	test "$(json_get hygiene.json "[(d['value'], d['region']) for d in r['files'][0]['findings'] if d['check'] == 'hygiene.nonfinite']")" = "[(64, {'x0': 4, 'y0': 4, 'x1': 11, 'y1': 11})]"
+check "hygiene: 100x60 is a power-of-two warning naming its rule" \
+	test "$(json_get hygiene.json "[(d['severity'], d['rule'].split(',')[0]) for d in r['files'][1]['findings'] if d['check'] == 'hygiene.power_of_two']")" = "[('warning', 'rule maps')]"
+
+# ---- pairing without a mesh: where each map holds content ----------------
+# a rules directory: the defaults plus a later file that turns the check on
+mkdir rules.d
+cp "$LIGHTABLE_ROOT/rules/default.rules" rules.d/
+printf '[rule coverage]\nrole = diffuse\npairing.min_coverage_agreement = 0.9\n' >rules.d/50-coverage.rules
+oiiotool --pattern constant:color=0,0,0 128x128 3 --fill:color=0.6,0.5,0.4 64x64+16+16 -o island_col.png 2>/dev/null
+oiiotool --pattern constant:color=0 128x128 1 --fill:color=0.7 64x64+16+16 -o island_ao.png 2>/dev/null
+oiiotool --pattern constant:color=0 128x128 1 --fill:color=0.7 64x64+48+48 -o moved_ao.png 2>/dev/null
+"$L" check --rules rules.d --ao island_ao.png island_col.png >pair1.txt 2>&1
+check "pairing: an AO map on the same islands passes" sh -c "! grep -q pairing pair1.txt"
+"$L" check --rules rules.d --ao moved_ao.png island_col.png >pair2.txt 2>&1
+check "pairing: an AO map on moved islands is flagged with its IoU" \
+	grep -q "^island_col.png: warning: pairing.coverage: .* on 14.3% of their texels .*\[rule coverage, 50-coverage.rules:3\]" pair2.txt
+oiiotool --pattern constant:color=0 128x64 1 --fill:color=0.7 64x32+16+16 -o wide_ao.png 2>/dev/null
+"$L" check --rules rules.d --ao wide_ao.png island_col.png >pair3.txt 2>&1
+check "pairing: an AO map of another aspect is flagged" grep -q "pairing.aspect: the AO map is 128x64, this map 128x128" pair3.txt
+
+# ---- --staged: the index, not the working tree ------------------------------
+mkdir repo
+(
+	cd repo && git init -q && git config user.email t@example.com && git config user.name t &&
+	cp ../dark_col.png hero_col.png && cp "$COL" good_col.jpg && echo notes >README.md &&
+	git add hero_col.png good_col.jpg README.md && cp "$COL" hero_col.png
+) >/dev/null 2>&1
+(cd repo && "$L" check --staged) >staged.txt 2>&1
+rc=$?
+check "--staged: the staged dark map is refused though the working copy is fixed" \
+	sh -c "[ $rc = 1 ] && grep -q '^hero_col.png: error: darkness' staged.txt"
+check "--staged: only the files the rules select (no README)" grep -q '^lightable check: 2 files' staged.txt
+(cd repo && git add hero_col.png && "$L" check --staged) >staged.txt 2>&1
+check "--staged: accepted once the fix is staged" [ $? = 0 ]
+
 # ---- an asset: face maps, baked AO, blur (256 px copies keep it quick) ----
 oiiotool "$COL" --resize 256x256 -o col256.png 2>/dev/null
 oiiotool "$NRM" --resize 256x256 -o nrm256.png 2>/dev/null
