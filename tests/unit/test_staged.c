@@ -158,6 +158,36 @@ static int only_png(const char *path, void *ctx)
 	return n > 4 && !strcmp(path + n - 4, ".png");
 }
 
+/* Error messages name the staged file as the artist knows it. */
+static void test_rewrite_paths(void)
+{
+	struct error err = ERROR_INIT;
+	struct staged_list l;
+	const struct staged_entry *e;
+	char msg[9000], small[40];
+
+	CHECK_OK(staged_collect(&l, &err), &err);
+	e = find(&l, "maps/face_diffuse.png");
+	CHECK(e != NULL);
+	if (e) {
+		snprintf(msg, sizeof(msg), "cannot read '%s': JPEG error (\"%s\")", e->temp, e->temp);
+		staged_rewrite_paths(&l, msg, sizeof(msg));
+		CHECK(!strcmp(msg, "cannot read 'maps/face_diffuse.png': JPEG error (\"maps/face_diffuse.png\")"));
+		/* a longer name that merely starts like a staged one stays */
+		snprintf(msg, sizeof(msg), "see '%s.bak'", e->temp);
+		staged_rewrite_paths(&l, msg, sizeof(msg));
+		CHECK(strstr(msg, l.dir) != NULL);
+		/* truncation keeps the string terminated within its buffer */
+		snprintf(small, sizeof(small), "x %.30s", e->temp);
+		staged_rewrite_paths(&l, small, sizeof(small));
+		CHECK(strlen(small) < sizeof(small));
+		snprintf(msg, sizeof(msg), "no staged path here");
+		staged_rewrite_paths(&l, msg, sizeof(msg));
+		CHECK(!strcmp(msg, "no staged path here"));
+	}
+	staged_list_release(&l);
+}
+
 static void test_filter_and_subdirectory(void)
 {
 	struct error err = ERROR_INIT;
@@ -240,6 +270,7 @@ static void test_setup(void)
 TEST_MAIN("staged",
 	  T(test_setup),
 	  T(test_index_blobs),
+	  T(test_rewrite_paths),
 	  T(test_filter_and_subdirectory),
 	  T(test_git_filters),
 	  T(test_nothing_staged),

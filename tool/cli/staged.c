@@ -326,6 +326,50 @@ int staged_collect(struct staged_list *list, struct error *err)
 	return staged_collect_matching(list, NULL, NULL, err);
 }
 
+static int continues_name(char c)
+{
+	return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+	       c == '.' || c == '_' || c == '-' || c == '/';
+}
+
+/* Replaces each whole-name occurrence of 'from' in text by 'to'. */
+static void rewrite_one(char *text, size_t size, const char *from, const char *to)
+{
+	size_t flen = strlen(from), tlen = strlen(to);
+	char *p = text;
+
+	if (!flen)
+		return;
+	while ((p = strstr(p, from)) != NULL) {
+		size_t len = strlen(text), at = (size_t)(p - text), tail = len - at - flen;
+
+		if (continues_name(p[flen])) {	/* a longer name that starts the same */
+			p += flen;
+			continue;
+		}
+		if (at + tlen >= size) {	/* no room even for the replacement */
+			text[at] = '\0';
+			return;
+		}
+		if (at + tlen + tail >= size)
+			tail = size - 1 - at - tlen;
+		memmove(p + tlen, p + flen, tail);
+		memcpy(p, to, tlen);
+		text[at + tlen + tail] = '\0';
+		p += tlen;
+	}
+}
+
+void staged_rewrite_paths(const struct staged_list *list, char *text, size_t size)
+{
+	int i;
+
+	if (!list || !text || !size)
+		return;
+	for (i = 0; i < list->n; i++)
+		rewrite_one(text, size, list->entries[i].temp, list->entries[i].path);
+}
+
 static int remove_one(const char *path, const struct stat *st, int type, struct FTW *ftw)
 {
 	(void)st;

@@ -43,6 +43,13 @@ int staged_collect(struct staged_list *list, struct error *err);
 int staged_collect_matching(struct staged_list *list,
 			    int (*want)(const char *path, void *ctx), void *ctx,
 			    struct error *err);
+/*
+ * Rewrites, in place, every staged file's temporary path in 'text' (an error
+ * message from a reader that was handed entry.temp) as its entry.path, so
+ * the artist reads "cannot read 'textures/x.png'", not the temp directory.
+ * Truncates at 'size' bytes.
+ */
+void staged_rewrite_paths(const struct staged_list *list, char *text, size_t size);
 /* Removes the temporary files and directory and frees the list; NULL-safe. */
 void staged_list_release(struct staged_list *list);
 
