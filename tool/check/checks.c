@@ -1,9 +1,9 @@
 /*
  * checks.c - the check table and the per-map pipeline (see checks.h).
  *
- * Memory: the map is decoded in place, and a colour map's float image is
- * freed once its luminance, mask, thumbnail and cast numbers exist, so an
- * 8K RGBA map peaks at its float image plus one plane of luminance.
+ * Memory: the map is decoded in place, and once its mask, thumbnail and
+ * cast numbers exist the image becomes its luminance in place, so an 8K
+ * RGBA map peaks at its float image (1 GiB) plus a byte mask.
  */
 #include <math.h>
 #include <stdarg.h>
@@ -187,28 +187,43 @@ static int decode(struct map_state *s, struct error *err)
 {
 	char space[64];
 	const char *linear = color_linear_space(s->in->color);
-	size_t i, n = (size_t)s->w * (size_t)s->h;
-	int c = s->img.channels;
+	size_t n = (size_t)s->w * (size_t)s->h;
 
 	if (decode_space(s, space, sizeof(space), err))
 		return -1;
 	snprintf(s->out->colorspace, sizeof(s->out->colorspace), "%s", space);
 	if (s->is_color && strcmp(space, linear) &&
-	    color_convert(s->in->color, space, linear, s->img.data, n, c, err))
+	    color_convert(s->in->color, space, linear, s->img.data, n, s->img.channels, err))
 		return -1;
-	s->lum = malloc(n * sizeof(float));
-	if (!s->lum)
-		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+	return 0;
+}
+
+/*
+ * Luminance (linear for colour maps, the channel mean for data maps),
+ * written over the image in place (texel i's value lands at index i, never
+ * past what is still to be read) and the buffer shrunk to one plane: the
+ * image is not needed after this, and an 8K map never holds both.
+ */
+static void image_to_luminance(struct map_state *s)
+{
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+	int c = s->img.channels;
+	float *d = s->img.data, *shrunk;
+
 	for (i = 0; i < n; i++) {
-		const float *p = s->img.data + i * (size_t)c;
+		const float *p = d + i * (size_t)c;
+		float v;
 
 		if (c >= 3)
-			s->lum[i] = s->is_color ? luminance709(p[0], p[1], p[2])
-						: (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
+			v = s->is_color ? luminance709(p[0], p[1], p[2]) : (p[0] + p[1] + p[2]) * (1.0f / 3.0f);
 		else
-			s->lum[i] = p[0];
+			v = p[0];
+		d[i] = v;
 	}
-	return 0;
+	shrunk = realloc(d, n * sizeof(float));
+	s->lum = shrunk ? shrunk : d;	/* a failed shrink keeps the larger block */
+	s->img.data = NULL;
+	image_release(&s->img);
 }
 
 /* ---- texels that matter --------------------------------------------- */
@@ -442,8 +457,8 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 		goto cleanup;
 	if (!strcmp(in->map_role, "normal") && s.img.channels >= 3)
 		decode_normals(&s);
-	else if (s.is_color)
-		image_release(&s.img);
+	else
+		image_to_luminance(&s);
 	for (i = 0; i < check_count; i++) {
 		if (check_table[i].run == check_hygiene)
 			continue;	/* ran on the raw values */
