@@ -10,27 +10,12 @@
 #include <unistd.h>
 #include "io/asset.h"
 #include "io/rig.h"
+#include "scratch.h"
 #include "test.h"
-
-static char scratch[256];
-
-static const char *write_file(const char *name, const char *text)
-{
-	static char path[512];
-	FILE *f;
-
-	snprintf(path, sizeof(path), "%s/%s", scratch, name);
-	f = fopen(path, "w");
-	if (!f)
-		return NULL;
-	fputs(text, f);
-	fclose(f);
-	return path;
-}
 
 static void test_load(void)
 {
-	const char *path = write_file("drake.asset",
+	const char *path = scratch_file("drake.asset",
 		"[asset]\n"
 		"mesh = meshes/drake.obj\n"
 		"\n"
@@ -81,7 +66,7 @@ static void test_load(void)
 
 static void expect_error(const char *text, int line, const char *word)
 {
-	const char *path = write_file("bad.asset", text);
+	const char *path = scratch_file("bad.asset", text);
 	struct asset a;
 	struct error err = ERROR_INIT;
 	char prefix[600];
@@ -115,7 +100,7 @@ static void test_errors(void)
 
 static void test_rig(void)
 {
-	const char *path = write_file("t.rig",
+	const char *path = scratch_file("t.rig",
 		"[sun]\ndirection = 0 2 0\ncolor = 1 1 1\nintensity = 4\n"
 		"[ambient]\ncolor = 1 0.9 0.7\nintensity = 1.1\n");
 	struct rig r;
@@ -131,13 +116,13 @@ static void test_rig(void)
 	rig_sun_irradiance(&r, e);
 	CHECK_NEAR(e[0], 4.0, 1e-12);
 
-	path = write_file("bad.rig", "[sun]\ndirection = 0 0 0\n");
+	path = scratch_file("bad.rig", "[sun]\ndirection = 0 0 0\n");
 	error_clear(&err);
 	CHECK(rig_load(path, &r, &err) == -1 && strstr(err.msg, "bad.rig:2:") && strstr(err.msg, "zero"));
-	path = write_file("bad.rig", "[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\n[ambient]\ncolor = 1 1\n");
+	path = scratch_file("bad.rig", "[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\n[ambient]\ncolor = 1 1\n");
 	error_clear(&err);
 	CHECK(rig_load(path, &r, &err) == -1 && strstr(err.msg, "bad.rig:6:"));
-	path = write_file("bad.rig", "[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\n");
+	path = scratch_file("bad.rig", "[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\n");
 	error_clear(&err);
 	CHECK(rig_load(path, &r, &err) == -1 && strstr(err.msg, "missing [ambient] color"));
 
@@ -158,29 +143,13 @@ static void test_rig(void)
 	}
 }
 
-static void setup(void)
-{
-	snprintf(scratch, sizeof(scratch), "/tmp/test_asset.XXXXXX");
-	if (!mkdtemp(scratch))
-		perror("mkdtemp");
-}
-
-static void cleanup(void)
-{
-	char cmd[400];
-
-	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", scratch);
-	if (system(cmd) != 0)
-		fprintf(stderr, "cannot remove %s\n", scratch);
-}
-
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = { T(test_load), T(test_errors), T(test_rig) };
 	int rc;
 
-	setup();
+	scratch_open("test_asset");
 	rc = test_main("asset", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
-	cleanup();
+	scratch_close();
 	return rc;
 }

@@ -9,28 +9,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include "io/rules.h"
+#include "scratch.h"
 #include "test.h"
-
-static char scratch[256];
-
-static const char *write_file(const char *name, const char *text)
-{
-	static char path[512];
-	FILE *f;
-
-	snprintf(path, sizeof(path), "%s/%s", scratch, name);
-	f = fopen(path, "w");
-	if (!f)
-		return NULL;
-	fputs(text, f);
-	fclose(f);
-	return path;
-}
 
 /* Loads text as a rule file; returns the load status and the error. */
 static int load_text(const char *text, struct rules *r, struct error *err)
 {
-	const char *path = write_file("t.rules", text);
+	const char *path = scratch_file("t.rules", text);
 
 	error_clear(err);
 	return rules_load(path, r, err);
@@ -209,22 +194,6 @@ static void test_shipped_rules(void)
 	rules_release(&r);
 }
 
-static void setup(void)
-{
-	snprintf(scratch, sizeof(scratch), "/tmp/test_rules.XXXXXX");
-	if (!mkdtemp(scratch))
-		perror("mkdtemp");
-}
-
-static void cleanup(void)
-{
-	char cmd[400];
-
-	snprintf(cmd, sizeof(cmd), "rm -rf '%s'", scratch);
-	if (system(cmd) != 0)
-		fprintf(stderr, "cannot remove %s\n", scratch);
-}
-
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = {
@@ -233,8 +202,8 @@ int main(int argc, char **argv)
 	};
 	int rc;
 
-	setup();
+	scratch_open("test_rules");
 	rc = test_main("rules", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
-	cleanup();
+	scratch_close();
 	return rc;
 }

@@ -27,6 +27,23 @@ static void put_xml(FILE *f, const char *s)
 	}
 }
 
+/* "path: severity: check: message [rule]", escaped: the text report's line. */
+static void put_finding_line(FILE *f, const struct check_file *cf, const struct finding *fd)
+{
+	put_xml(f, cf->path);
+	fputs(": ", f);
+	put_xml(f, severity_name(fd->severity));
+	fputs(": ", f);
+	put_xml(f, fd->check);
+	fputs(": ", f);
+	put_xml(f, fd->message);
+	if (fd->rule[0]) {
+		fputs(" [", f);
+		put_xml(f, fd->rule);
+		fputc(']', f);
+	}
+}
+
 static int count_errors(const struct check_file *cf)
 {
 	int k, n = 0;
@@ -61,16 +78,7 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 		fputs("\" message=\"", f);
 		put_xml(f, fd->message);
 		fputs("\">", f);
-		put_xml(f, cf->path);
-		fputs(": error: ", f);
-		put_xml(f, fd->check);
-		fputs(": ", f);
-		put_xml(f, fd->message);
-		if (fd->rule[0]) {
-			fputs(" [", f);
-			put_xml(f, fd->rule);
-			fputc(']', f);
-		}
+		put_finding_line(f, cf, fd);
 		fputs("</failure>\n", f);
 	}
 	if (warnings) {
@@ -80,11 +88,7 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 
 			if (fd->severity != SEV_WARNING)
 				continue;
-			put_xml(f, cf->path);
-			fputs(": warning: ", f);
-			put_xml(f, fd->check);
-			fputs(": ", f);
-			put_xml(f, fd->message);
+			put_finding_line(f, cf, fd);
 			fputc('\n', f);
 		}
 		fputs("</system-out>\n", f);
