@@ -44,7 +44,7 @@ static void test_load(void)
 	m = asset_find_material(&a, "skin");
 	CHECK(m != NULL);
 	if (m) {
-		CHECK(m->role == MATERIAL_SKIN);
+		CHECK(m->role == MATERIAL_SKIN && m->role_given);
 		CHECK(!strcmp(m->model, "skin_sss"));
 		snprintf(want, sizeof(want), "%s/maps/drake_col.png", scratch);
 		CHECK(!strcmp(m->maps[ASSET_MAP_DIFFUSE].path, want));

@@ -398,7 +398,10 @@ static int add_asset_maps(struct check_ctx *c, const struct asset *as, const cha
 				if (!(j = add_job(c, read, shown)))
 					return -1;
 				snprintf(j->map_role, sizeof(j->map_role), "%s", asset_map_name((enum asset_map_kind)k));
-				snprintf(j->material_role, sizeof(j->material_role), "%s", material_role_name(mat->role));
+				/* without a 'role' key the file names decide (a bare mesh's materials) */
+				if (mat->role_given)
+					snprintf(j->material_role, sizeof(j->material_role), "%s",
+						 material_role_name(mat->role));
 				snprintf(j->asset, sizeof(j->asset), "%s", display);
 				snprintf(j->material, sizeof(j->material), "%s", mat->name);
 				j->channel = map->channel;

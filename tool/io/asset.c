@@ -192,6 +192,7 @@ static int material_key(struct load_ctx *c, const char *key, const char *value, 
 			return error_set(err, ERR_FORMAT,
 					 "%s:%d: unknown role '%s' (face, skin, hair, cloth, default)",
 					 a->path, line, value);
+		m->role_given = 1;
 		return 0;
 	}
 	if (!strcmp(key, "model")) {

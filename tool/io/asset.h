@@ -7,6 +7,7 @@
  *
  *   [material skin]              ; NAME = the OBJ usemtl name
  *   role = skin                  ; face | skin | hair | cloth | default
+ *                                ; (omitted: the map names decide, docs/rules.md)
  *   model = skin_sss             ; shading model (render checks the name)
  *   diffuse = drake_skin_col.png ; maps: diffuse normal ao specular mask
  *   ao = drake_orm.png
@@ -61,6 +62,7 @@ struct asset_param {			/* a model.* key, for render */
 struct asset_material {
 	char name[MESH_NAME_MAX];
 	enum material_role role;
+	int role_given;			/* 0: no 'role' key (role is MATERIAL_DEFAULT) */
 	char model[64];			/* "" = the role's default */
 	struct asset_map maps[ASSET_NMAPS];
 	struct asset_param *params;
