@@ -13,6 +13,9 @@ NRM=$LPS/original/Infinite-Level_02_Tangent_SmoothUV.jpg
 OBJ=$LPS/obj/LeePerrySmith.obj
 export OMP_NUM_THREADS=2
 
+# one_line WHAT: the last expect_error printed exactly one line on stderr
+one_line() { check "$1: exactly one line on stderr" test "$(grep -c . stderr.txt)" = 1; }
+
 # json_get FILE EXPR: prints a Python expression over the parsed report 'r'
 json_get() {
 	python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print($2)" "$1"
@@ -67,6 +70,7 @@ print(len(d.getElementsByTagName('testcase')), len(d.getElementsByTagName('failu
 # ---- bad input: one line naming the file, exit >= 2, others still checked --
 head -c 20000 "$COL" >trunc_col.jpg
 expect_error "truncated image" "trunc_col.jpg" "" -- check trunc_col.jpg "$COL"
+one_line "truncated image"
 check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
 
 # a PNG whose header claims 100000 x 100000 pixels (and holds 3 bytes)
@@ -79,6 +83,7 @@ open('huge_col.png', 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', ihdr) +
     chunk(b'IDAT', zlib.compress(b'\0\0\0')) + chunk(b'IEND', b''))
 EOF
 expect_error "100000x100000 header refused by --max-pixels" "huge_col.png" "" -- check --max-pixels 16777216 huge_col.png "$COL"
+one_line "100000x100000 header refused by --max-pixels"
 check "huge header: the message names the limit" grep -q '100000' stderr.txt
 check "huge header: the other file is still reported" grep -q '^lightable check: 2 files' stdout.txt
 
@@ -92,19 +97,23 @@ diffuse.colorspace = NoSuchSpace
 normal = $NRM
 EOF
 expect_error "unknown colour space name in an asset" "NoSuchSpace" "" -- check badspace.asset
+one_line "unknown colour space name in an asset"
 check "unknown colour space: names the map and the asset line" grep -q "Map-COL.jpg.*badspace.asset:6" stderr.txt
 check "unknown colour space: the normal map is still checked" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
 expect_error "unknown --colorspace" "no-such-space" "" -- check --colorspace no-such-space "$COL"
+one_line "unknown --colorspace"
 
 oiiotool "$NRM" --ch R -o grey_normal.png 2>/dev/null
 expect_error "normal map with one channel" "grey_normal.png" "" -- check grey_normal.png "$COL"
+one_line "normal map with one channel"
 check "one-channel normal map: says what it needs" grep -q 'needs 3 channels (RGB), the file has 1' stderr.txt
-check "one-channel normal map: one line" test "$(grep -c . stderr.txt)" = 1
 
 printf '[rule diffuse]\nrole = diffuse\ndarkness.level 0.01\n' >syntax.rules
 expect_error "rule file syntax error gives file:line" "syntax.rules:3:" "" -- check --rules syntax.rules "$COL"
+one_line "rule file syntax error gives file:line"
 printf '[rule diffuse]\nrole = diffuse\ndarkness.lvl = 0.01\n' >typo.rules
 expect_error "rule file unknown key gives file:line" "typo.rules:3: unknown key 'darkness.lvl'" "" -- check --rules typo.rules "$COL"
+one_line "rule file unknown key gives file:line"
 
 cat >missing.asset <<EOF
 [asset]
@@ -115,6 +124,7 @@ diffuse = no_such_col.png
 normal = $NRM
 EOF
 expect_error "missing map in an asset" "missing.asset:5: cannot open diffuse map 'no_such_col.png'" "" -- check missing.asset
+one_line "missing map in an asset"
 check "missing map: the normal map is still checked" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
 
 # ---- normal maps ----------------------------------------------------------
