@@ -185,6 +185,16 @@ check "--staged: the staged dark map is refused though the working copy is fixed
 check "--staged: only the files the rules select (no README)" grep -q '^lightable check: 2 files' staged.txt
 (cd repo && git add hero_col.png && "$L" check --staged) >staged.txt 2>&1
 check "--staged: accepted once the fix is staged" [ $? = 0 ]
+# a staged asset whose map is committed (not staged) reads it from the work tree
+(
+	cd repo && git commit -q -m maps && mkdir chars &&
+	printf '[material m]\nrole = face\ndiffuse = ../good_col.jpg\nnormal = no_nrm.png\n' >chars/head.asset &&
+	git add chars/head.asset
+) >/dev/null 2>&1
+(cd repo/chars && "$L" check --staged) >staged.txt 2>stderr.txt
+rc=$?
+check "--staged asset: the committed map is checked, the missing one named as the asset names it" \
+	sh -c "[ $rc = 3 ] && grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' staged.txt && grep -q \"head.asset:4: cannot open normal map 'no_nrm.png'\" stderr.txt"
 
 # ---- an asset: face maps, baked AO, blur (256 px copies keep it quick) ----
 oiiotool "$COL" --resize 256x256 -o col256.png 2>/dev/null

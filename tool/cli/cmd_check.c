@@ -345,7 +345,7 @@ static void map_display(const struct check_ctx *c, const char *asset_display, co
 	const char *rs = strrchr(asset_read, '/'), *ds = strrchr(asset_display, '/');
 	size_t rlen = rs ? (size_t)(rs - asset_read + 1) : 0;
 
-	if (!c->staged_loaded || map_path[0] == '/' || strncmp(map_path, asset_read, rlen)) {
+	if (!c->staged_loaded || strncmp(map_path, asset_read, rlen)) {
 		snprintf(out, outsize, "%s", map_path);
 		return;
 	}
