@@ -144,8 +144,12 @@ int check_consistency(struct cast_row *rows, struct check_file **files, int n,
 	double med_direct, med_ambient, med_albedo, med_ao;
 	int i;
 
-	if (n < 2)
+	if (n < 2) {
+		/* one asset is its own median: nothing to compare */
+		for (i = 0; i < n; i++)
+			rows[i].direct_ratio = rows[i].ambient_ratio = NAN;
 		return 0;
+	}
 	med_direct = median(rows, n, offsetof(struct cast_row, direct));
 	med_ambient = median(rows, n, offsetof(struct cast_row, ambient));
 	med_albedo = median(rows, n, offsetof(struct cast_row, mean_albedo));

@@ -67,9 +67,14 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 		for (i = 0; i < run->ncast; i++) {
 			const struct cast_row *r = &run->cast[i];
 
-			fprintf(f, "%s: info: cast: albedo %.3f, AO %.3f, direct %.3f (%.2fx median), ambient %.3f (%.2fx median)%s%s\n",
-				r->asset, r->mean_albedo, r->mean_ao, r->direct, r->direct_ratio,
-				r->ambient, r->ambient_ratio, r->verdict[0] ? ": " : "", r->verdict);
+			fprintf(f, "%s: info: cast: albedo %.3f, AO %.3f, direct %.3f", r->asset,
+				r->mean_albedo, r->mean_ao, r->direct);
+			if (isfinite(r->direct_ratio))
+				fprintf(f, " (%.2fx median), ambient %.3f (%.2fx median)%s%s\n",
+					r->direct_ratio, r->ambient, r->ambient_ratio,
+					r->verdict[0] ? ": " : "", r->verdict);
+			else
+				fprintf(f, ", ambient %.3f (no other asset to compare with)\n", r->ambient);
 		}
 	if (verbosity >= 1) {
 		fprintf(f, "lightable check: %d file%s, %d error%s, %d warning%s", run->nfiles,
