@@ -1,0 +1,284 @@
+/*
+ * test_checks.c - the check stage on maps whose answers are known: files
+ * written with the tool's own image writer, then check_map() with rules
+ * given as text.  Percentiles of a known ramp, the talk's 35/255 through
+ * gamma 2.2, alpha deciding which texels count, normal-map decoding, NaN,
+ * and the thumbnail and heat map the HTML report draws.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "check/checks.h"
+#include "io/color.h"
+#include "io/image_io.h"
+#include "io/rules.h"
+#include "scratch.h"
+#include "test.h"
+
+static struct color_config *cfg;
+
+/* Writes img to scratch/name with the given type; returns the path. */
+static const char *write_image(const char *name, const struct image *img, enum pixel_type type)
+{
+	static char path[512];
+	struct image_write_options opt;
+	struct error err = ERROR_INIT;
+
+	memset(&opt, 0, sizeof(opt));
+	opt.type = type;
+	snprintf(path, sizeof(path), "%s/%s", scratch, name);
+	if (image_write(path, img, &opt, &err)) {
+		fprintf(stderr, "image_write: %s\n", err.msg);
+		test_failures_in_case++;
+	}
+	return path;
+}
+
+/* Runs check_map on path with the rules in text; the roles come from the rules. */
+static int run_check(const char *path, const char *rules_text, struct check_file *out,
+		     struct error *err)
+{
+	struct rules r;
+	struct rule_values v;
+	struct check_input in;
+	char map_role[RULE_ROLE_MAX] = "", mat_role[RULE_ROLE_MAX] = "";
+	int rc;
+
+	memset(out, 0, sizeof(*out));
+	if (rules_load(scratch_file("t.rules", rules_text), &r, err))
+		return -1;
+	rules_assign_roles(&r, path, map_role, mat_role);
+	rules_resolve(&r, path, map_role, mat_role, &v);
+	memset(&in, 0, sizeof(in));
+	in.path = in.display = path;
+	in.map_role = map_role;
+	in.material_role = mat_role;
+	in.rules = &v;
+	in.color = cfg;
+	in.channel = -1;
+	in.threads = 1;
+	rc = check_map(&in, out, err);
+	rules_release(&r);
+	return rc;
+}
+
+static void release_file(struct check_file *f)
+{
+	free(f->findings);
+	image_release(&f->thumbnail);
+	image_release(&f->heatmap);
+}
+
+static const struct finding *find(const struct check_file *f, const char *check)
+{
+	int i;
+
+	for (i = 0; i < f->nfindings; i++)
+		if (!strcmp(f->findings[i].check, check))
+			return &f->findings[i];
+	return NULL;
+}
+
+static const char diffuse_rules[] =
+	"[role diffuse]\nmatch = *_col.*\n"
+	"[rule d]\nrole = diffuse\n"
+	"darkness.level = 0.1\ndarkness.max_fraction = 0.05\ndarkness.severity = error\n"
+	"histogram.p1_min = 0.02\nhistogram.severity = warning\n";
+
+/* A linear float ramp: texel i of n holds (i + 0.5) / n, so percentile q is q. */
+static void test_ramp_percentiles(void)
+{
+	struct image img;
+	struct check_file f;
+	struct error err = ERROR_INIT;
+	const struct finding *fd;
+	int x, y, n = 256 * 256;
+
+	CHECK_OK(image_alloc(&img, 256, 256, 3, &err), &err);
+	for (y = 0; y < 256; y++)
+		for (x = 0; x < 256; x++) {
+			float v = (float)((y * 256 + x) + 0.5) / (float)n;
+			float *p = image_at(&img, x, y);
+			p[0] = p[1] = p[2] = v;
+		}
+	CHECK_OK(run_check(write_image("ramp_col.exr", &img, PIXEL_FLOAT), diffuse_rules, &f, &err), &err);
+	CHECK(f.m.has_percentiles);
+	CHECK_NEAR(f.m.p1, 0.01, 0.01 * 0.005);	/* bins are at most 0.4% wide */
+	CHECK_NEAR(f.m.p5, 0.05, 0.05 * 0.005);
+	CHECK_NEAR(f.m.p50, 0.50, 0.50 * 0.005);
+	CHECK_NEAR(f.m.p99, 0.99, 0.99 * 0.005);
+	CHECK_NEAR(f.m.mean_luminance, 0.5, 1e-4);
+	CHECK_NEAR(f.m.dark_fraction, 0.1, 2.0 / n);
+	CHECK_NEAR(f.m.dynamic_range, 99.0, 1.0);
+	/* 10% dark against a 5% limit: an error, boxed on the top rows where the darks are */
+	fd = find(&f, "darkness");
+	CHECK(fd && fd->severity == SEV_ERROR);
+	if (fd) {
+		CHECK_NEAR(fd->value, 0.1, 2.0 / n);
+		CHECK_NEAR(fd->threshold, 0.05, 1e-12);
+		CHECK(fd->has_region && fd->y0 == 0 && fd->y1 == 25 && fd->x0 == 0 && fd->x1 == 255);
+		CHECK(strstr(fd->rule, "rule d, t.rules:") != NULL);
+	}
+	/* p1 = 0.01 is below the 0.02 limit */
+	fd = find(&f, "histogram.p1");
+	CHECK(fd && fd->severity == SEV_WARNING);
+	/* the heat map marks the top tenth, nothing below it */
+	CHECK(f.heatmap.width == 256 && f.heatmap.height == 256);
+	CHECK_NEAR(f.heatmap.data[0], 1.0, 1e-6);
+	CHECK_NEAR(f.heatmap.data[200 * 256], 0.0, 1e-6);
+	/* the thumbnail is display-referred: linear 0.5 shows as sRGB 0.735 */
+	CHECK(f.thumbnail.width == 256 && f.thumbnail.channels == 3);
+	CHECK_NEAR(image_at(&f.thumbnail, 128, 128)[0], 0.7354, 0.01);
+	release_file(&f);
+	image_release(&img);
+}
+
+/* The talk's 8-bit 35 through gamma 2.2 is 0.0126; through sRGB 0.0168. */
+static void test_talk_values(void)
+{
+	struct image img;
+	struct check_file f;
+	struct error err = ERROR_INIT;
+	const char *path;
+	char rules[512];
+	size_t i;
+
+	CHECK_OK(image_alloc(&img, 64, 64, 3, &err), &err);
+	for (i = 0; i < 64 * 64 * 3; i++)
+		img.data[i] = 35.0f / 255.0f;
+	path = write_image("talk_col.png", &img, PIXEL_U8);
+	snprintf(rules, sizeof(rules), "%scolorspace = Gamma 2.2\n", diffuse_rules);
+	CHECK_OK(run_check(path, rules, &f, &err), &err);
+	CHECK_NEAR(f.m.p50, pow(35.0 / 255.0, 2.2), 0.0126 * 0.005);
+	CHECK(!strcmp(f.colorspace, "Gamma 2.2"));
+	release_file(&f);
+	CHECK_OK(run_check(path, diffuse_rules, &f, &err), &err);	/* the file's own sRGB */
+	CHECK_NEAR(f.m.p50, 0.0168, 0.0168 * 0.01);
+	release_file(&f);
+	/* a colour space the config does not know is an error naming the file and rule */
+	snprintf(rules, sizeof(rules), "%scolorspace = NoSuchSpace\n", diffuse_rules);
+	error_clear(&err);
+	CHECK(run_check(path, rules, &f, &err) == -1);
+	CHECK(err.code == ERR_NOTFOUND && strstr(err.msg, "talk_col.png") && strstr(err.msg, "NoSuchSpace") &&
+	      strstr(err.msg, "t.rules:"));
+	release_file(&f);
+	image_release(&img);
+}
+
+/* Only opaque texels count: a black, transparent half is not unlightable. */
+static void test_alpha_mask(void)
+{
+	struct image img;
+	struct check_file f;
+	struct error err = ERROR_INIT;
+	int x, y;
+
+	CHECK_OK(image_alloc(&img, 64, 64, 4, &err), &err);
+	for (y = 0; y < 64; y++)
+		for (x = 0; x < 64; x++) {
+			float *p = image_at(&img, x, y);
+			int opaque = x < 32;
+			p[0] = p[1] = p[2] = opaque ? 0.8f : 0.0f;
+			p[3] = opaque ? 1.0f : 0.0f;
+		}
+	CHECK_OK(run_check(write_image("alpha_col.png", &img, PIXEL_U8), diffuse_rules, &f, &err), &err);
+	CHECK_NEAR(f.m.coverage, 0.5, 1e-9);
+	CHECK_NEAR(f.m.dark_fraction, 0.0, 1e-9);
+	CHECK(find(&f, "darkness") == NULL);
+	release_file(&f);
+	image_release(&img);
+}
+
+static const char normal_rules[] =
+	"[role normal]\nmatch = *_nrm.*\n"
+	"[rule n]\nrole = normal\nnormal_map.severity = error\n"
+	"normal_map.max_off_length_fraction = 0.05\nnormal_map.max_negative_blue_fraction = 0.01\n";
+
+static void test_normal_map(void)
+{
+	struct image img;
+	struct check_file f;
+	struct error err = ERROR_INIT;
+	const struct finding *fd;
+	int x, y;
+
+	/* a bumpy unit normal field, with a quarter of its rows flipped into the surface */
+	CHECK_OK(image_alloc(&img, 64, 64, 3, &err), &err);
+	for (y = 0; y < 64; y++)
+		for (x = 0; x < 64; x++) {
+			float nx = 0.3f * sinf(0.4f * (float)x), ny = 0.3f * cosf(0.3f * (float)y);
+			float nz = sqrtf(1.0f - nx * nx - ny * ny) * (y < 16 ? -1.0f : 1.0f);
+			float *p = image_at(&img, x, y);
+			p[0] = 0.5f * nx + 0.5f;
+			p[1] = 0.5f * ny + 0.5f;
+			p[2] = 0.5f * nz + 0.5f;
+		}
+	CHECK_OK(run_check(write_image("bumps_nrm.png", &img, PIXEL_U16), normal_rules, &f, &err), &err);
+	CHECK(f.m.has_normal_map);
+	CHECK_NEAR(f.m.normal_mean_length, 1.0, 1e-3);
+	CHECK_NEAR(f.m.normal_off_length_fraction, 0.0, 1e-9);
+	CHECK_NEAR(f.m.normal_negative_blue_fraction, 0.25, 1e-9);
+	fd = find(&f, "normal_map.blue");
+	CHECK(fd && fd->severity == SEV_ERROR && fd->has_region && fd->y0 == 0 && fd->y1 == 15);
+	CHECK(find(&f, "normal_map.length") == NULL);
+	CHECK(!strcmp(f.colorspace, "raw"));	/* data: not decoded */
+	release_file(&f);
+	image_release(&img);
+
+	/* one channel is not a normal map: an error for the file, not a finding */
+	CHECK_OK(image_alloc(&img, 16, 16, 1, &err), &err);
+	error_clear(&err);
+	CHECK(run_check(write_image("grey_nrm.png", &img, PIXEL_U8), normal_rules, &f, &err) == -1);
+	CHECK(err.code == ERR_FORMAT && strstr(err.msg, "grey_nrm.png") && strstr(err.msg, "3 channels"));
+	release_file(&f);
+	image_release(&img);
+}
+
+static void test_nonfinite(void)
+{
+	struct image img;
+	struct check_file f;
+	struct error err = ERROR_INIT;
+	const struct finding *fd;
+	size_t i;
+
+	CHECK_OK(image_alloc(&img, 32, 32, 3, &err), &err);
+	for (i = 0; i < 32 * 32 * 3; i++)
+		img.data[i] = 0.5f;
+	image_at(&img, 5, 7)[1] = NAN;
+	image_at(&img, 20, 9)[0] = INFINITY;
+	CHECK_OK(run_check(write_image("nan_col.exr", &img, PIXEL_FLOAT),
+			   "[rule any]\nmatch = *.exr\nhygiene.severity = error\n", &f, &err), &err);
+	fd = find(&f, "hygiene.nonfinite");
+	CHECK(fd && fd->value == 2 && fd->has_region && fd->x0 == 5 && fd->x1 == 20 && fd->y0 == 7 &&
+	      fd->y1 == 9);
+	CHECK(!f.m.has_percentiles || isfinite(f.m.p50));
+	release_file(&f);
+	image_release(&img);
+}
+
+int main(int argc, char **argv)
+{
+	static const struct test_case cases[] = {
+		T(test_ramp_percentiles), T(test_talk_values), T(test_alpha_mask), T(test_normal_map),
+		T(test_nonfinite),
+	};
+	struct error err = ERROR_INIT;
+	const char *root = getenv("LIGHTABLE_ROOT");
+	int rc;
+
+	if (root && !getenv("LIGHTABLE_DATA"))
+		setenv("LIGHTABLE_DATA", root, 1);
+	unsetenv("OCIO");
+	cfg = color_config_load(NULL, &err);
+	if (!cfg) {
+		fprintf(stderr, "colour config: %s\n", err.msg);
+		return 1;
+	}
+	scratch_open("test_checks");
+	rc = test_main("checks", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
+	scratch_close();
+	color_config_free(cfg);
+	return rc;
+}
