@@ -127,6 +127,18 @@ expect_error "missing map in an asset" "missing.asset:5: cannot open diffuse map
 one_line "missing map in an asset"
 check "missing map: the normal map is still checked" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
 
+cat >badmat.asset <<EOF
+[asset]
+mesh = $OBJ
+[material Skin]
+role = face
+diffuse = $COL
+EOF
+expect_error "a material the mesh lacks" "badmat.asset:3: material 'Skin' is not in mesh" "" -- check badmat.asset
+one_line "a material the mesh lacks"
+check "a material the mesh lacks: its map is still checked (without the mesh)" \
+	grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+
 # ---- normal maps ----------------------------------------------------------
 # blue 0 decodes to z = -1: every texel points into the surface; blue 0.5
 # decodes to z = 0 with small x, y: vectors far shorter than 1

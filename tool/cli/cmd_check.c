@@ -316,20 +316,15 @@ static int add_image(struct check_ctx *c, const char *path, const char *display)
 	return 0;
 }
 
-/* Triangles of the named material; an error naming the asset line when the mesh lacks it. */
+/* Adds the triangles of the named material (in the mesh, or a mesh without materials) to sel. */
 static int select_material(const struct mesh *m, const struct asset *as,
 			   const struct asset_material *mat, uint8_t **sel, struct error *err)
 {
 	int idx = mesh_find_material(m, mat->name);
 	size_t t;
 
-	if (idx < 0) {
-		/* a mesh with one unnamed material stands for any one-material asset */
-		if (m->nmaterials <= 1 && as->nmaterials == 1)
-			return 0;
-		return error_set(err, ERR_NOTFOUND, "%s:%d: material '%s' is not in mesh '%s'",
-				 as->path, mat->line, mat->name, as->mesh);
-	}
+	if (idx < 0 && m->nmaterials == 0 && as->nmaterials == 1)
+		return 0;	/* every triangle: NULL selection */
 	if (!*sel && !(*sel = calloc(m->ntris ? m->ntris : 1, 1)))
 		return error_set(err, ERR_NOMEM, "out of memory");
 	for (t = 0; t < m->ntris; t++)
@@ -376,7 +371,19 @@ static int add_asset_maps(struct check_ctx *c, const struct asset *as, const cha
 	*cast_job = -1;
 	for (i = 0; i < as->nmaterials; i++) {
 		const struct asset_material *mat = &as->materials[i];
+		int in_mesh = lm && lm->ok;
 
+		/* a material the mesh lacks: said once, and its maps checked without the mesh */
+		if (in_mesh && mesh_find_material(&lm->mesh, mat->name) < 0 &&
+		    !(lm->mesh.nmaterials == 0 && as->nmaterials == 1)) {
+			struct error err = ERROR_INIT;
+
+			error_set(&err, ERR_NOTFOUND, "%s:%d: material '%s' is not in mesh '%s'", display,
+				  mat->line, mat->name, as->mesh);
+			if (add_error_job(c, display, &err))
+				return -1;
+			in_mesh = 0;
+		}
 		for (k = 0; k < ASSET_NMAPS; k++) {
 			const struct asset_map *map = &mat->maps[k];
 			char shown[ASSET_PATH_MAX];
@@ -424,7 +431,7 @@ static int add_asset_maps(struct check_ctx *c, const struct asset *as, const cha
 					snprintf(j->ao_colorspace, sizeof(j->ao_colorspace), "%s", ao->colorspace);
 					j->ao_source = "asset ao map";
 				}
-				j->mesh = lm && lm->ok ? mesh : -1;
+				j->mesh = in_mesh ? mesh : -1;
 				resolve_rules(c, j);
 				/* a missing map is an error on the line that named it */
 				if (!file_exists(j->path)) {
@@ -433,7 +440,7 @@ static int add_asset_maps(struct check_ctx *c, const struct asset *as, const cha
 					j->error_code = ERR_IO;
 				}
 			}
-			if (lm && lm->ok && select_material(&lm->mesh, as, mat, &j->tri_selected, &err)) {
+			if (in_mesh && select_material(&lm->mesh, as, mat, &j->tri_selected, &err)) {
 				snprintf(j->error, sizeof(j->error), "%s", err.msg);
 				j->error_code = err.code;
 			}
