@@ -1,0 +1,64 @@
+# lib.sh - helpers the benchmark section scripts share (sourced, POSIX sh).
+#
+# A section script is called as 'sh tests/bench/NAME.sh BUILD FRAGMENT' by
+# run.sh and writes its markdown (starting with '## NAME ...') to FRAGMENT;
+# its scratch files go under $BENCH_WORK/NAME.  Every number a section
+# prints must come from a command it ran; bench_cmd records the command
+# lines so the docs can show how to reproduce them.
+
+BENCH_ROOT=${BENCH_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
+LIGHTABLE_SHARED=${LIGHTABLE_SHARED:-$BENCH_ROOT/../shared}
+BENCH_WORK=${BENCH_WORK:-$BENCH_ROOT/build/bench/work}
+BENCH_CACHE=${BENCH_CACHE:-$BENCH_ROOT/build/bench/cache}
+
+bench_die() {
+	echo "bench: $*" >&2
+	exit 1
+}
+
+bench_log() {
+	echo "bench: $*" >&2
+}
+
+# bench_time PREFIX CMD...: runs CMD with GNU time; stdout to PREFIX.out,
+# stderr to PREFIX.err, 'wall user sys maxrss_kb' to PREFIX.time.  Fails
+# (with CMD's stderr shown) when CMD fails.
+bench_time() {
+	_p=$1
+	shift
+	if ! /usr/bin/time -f '%e %U %S %M' -o "$_p.time" "$@" >"$_p.out" 2>"$_p.err"; then
+		cat "$_p.err" >&2
+		bench_die "failed: $*"
+	fi
+}
+
+# Fields of a PREFIX.time file.
+bench_wall() { cut -d' ' -f1 "$1.time"; }
+bench_cpu() { awk '{ printf "%.2f", $2 + $3 }' "$1.time"; }
+bench_maxrss_kb() { cut -d' ' -f4 "$1.time"; }
+
+# Fields of lightable bake's summary line on stderr:
+#   baked 'x.obj' WxH: N rays/texel, S s, R Mrays/s, est. noise E rms
+bench_bake_seconds() { sed -n 's/^baked .*rays\/texel, \([0-9.]*\) s, .*/\1/p' "$1.err"; }
+bench_bake_mrays() { sed -n 's/^baked .* s, \([0-9.]*\) Mrays\/s.*/\1/p' "$1.err"; }
+bench_bake_noise() { sed -n 's/^baked .*est\. noise \([0-9.]*\) rms.*/\1/p' "$1.err"; }
+
+# bench_field FILE KEY: the word after KEY on the first line holding it.
+bench_field() {
+	awk -v k="$2" '{ for (i = 1; i < NF; i++) if ($i == k) { print $(i + 1); exit } }' "$1"
+}
+
+# bench_key STRING FILE...: a 16-hex-digit cache key from STRING and the
+# contents of FILEs (the binary, the mesh), so a rebuilt tool or a changed
+# setting never reuses a stale cached result.
+bench_key() {
+	_s=$1
+	shift
+	{ echo "$_s"; sha256sum "$@" | cut -d' ' -f1; } | sha256sum | cut -c1-16
+}
+
+# bench_calc EXPR: floating-point arithmetic with awk ('2 * 3.5').
+bench_calc() { awk "BEGIN { printf \"%.6g\", $1 }"; }
+
+# bench_cmd LINE: records a command for the section's 'reproduce' block.
+bench_cmd() { echo "$*" >>"$BENCH_SECTION_WORK/commands"; }
