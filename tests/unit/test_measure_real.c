@@ -38,7 +38,7 @@
 #include "test.h"
 
 /* The default face-map threshold proposed for rules/default.rules. */
-#define MIN_RESOLUTION 0.6
+#define MIN_RESOLUTION 0.65
 
 static char repo_root[PATH_MAX], data_dir[PATH_MAX + 32];
 static struct color_config *cfg;

@@ -26,11 +26,11 @@
 #define MIN_TEXELS 256
 #define MIN_ISLAND_SAMPLES 8		/* smaller islands (slivers) are left out */
 #define MIN_LOG_AO_SPREAD 0.01		/* RMS of log AO below this: nothing to regress on */
-#define MAX_SAMPLES (1 << 17)		/* the fit uses at most this many texels, on a grid */
+#define MAX_SAMPLES (1 << 15)		/* the fit uses at most this many texels, on a grid */
 #define HUBER_K 1.345			/* 95% efficiency at the normal (Huber 1981) */
 #define IRLS_ITERATIONS 50
-#define BOOTSTRAP_RESAMPLES 1000
-#define BOOTSTRAP_TILES 4096		/* at most this many tiles */
+#define BOOTSTRAP_RESAMPLES 500
+#define BOOTSTRAP_TILES 1024		/* at most this many tiles */
 #define BOOTSTRAP_SEED 0x4c54414fU
 
 struct sample {

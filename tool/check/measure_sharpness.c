@@ -60,11 +60,12 @@ static const float *src_row(const struct plane_src *s, int y, float *buf)
 	if (s->plane)
 		return s->plane + (size_t)y * (size_t)s->w;
 	n = s->xyz + 3 * (size_t)y * (size_t)s->w;
+	#pragma omp simd
 	for (x = 0; x < s->w; x++) {
 		float z = n[3 * x + 2];
 
-		if (!(z >= NORMAL_MIN_Z))
-			z = isnan(z) ? z : NORMAL_MIN_Z;
+		/* NaN stays NaN (fmaxf would drop it): the caller reports it */
+		z = z >= NORMAL_MIN_Z || z != z ? z : NORMAL_MIN_Z;
 		buf[x] = n[3 * x + s->comp] / z;
 	}
 	return buf;
@@ -262,61 +263,111 @@ static void pyramid_level(const float *cur, const uint8_t *m, int w, int h, floa
  */
 #define JPEG_BLOCK 8
 
-static double blockiness(const struct plane_src *src, const uint8_t *mask, float *bufs,
-			 double *rows)
+struct scan {
+	double blockiness;
+	double sum, count;	/* of the masked texels */
+	int nonfinite;		/* a masked texel is NaN or Inf */
+};
+
+/* Masked sum, count and NaN/Inf of one row into acc[4..6]. */
+static void scan_row_values(const float *r, const uint8_t *m, int w, double *acc)
 {
+	double sum = 0.0, count = 0.0, bad = 0.0;
+	int x;
+
+	#pragma omp simd reduction(+:sum, count, bad)
+	for (x = 0; x < w; x++) {
+		float on = m ? (float)(m[x] != 0) : 1.0f;
+		float v = on > 0.0f ? r[x] : 0.0f;
+
+		sum += v;
+		count += on;
+		bad += (v - v != 0.0f || v != v) ? 1.0 : 0.0;	/* Inf - Inf and NaN are NaN */
+	}
+	acc[4] += sum;
+	acc[5] += count;
+	acc[6] += bad;
+}
+
+/*
+ * One pass over a plane: its blockiness and the masked texels' sum, count
+ * and NaN/Inf.  rows: 8 doubles per row.
+ */
+static void scan_plane(const struct plane_src *src, const uint8_t *mask, float *bufs,
+		       double *rows, struct scan *out)
+{
+	double edge = 0.0, inner = 0.0, nedge = 0.0, ninner = 0.0, bad = 0.0;
 	int w = src->w, h = src->h, y;
-	double edge = 0.0, inner = 0.0, nedge = 0.0, ninner = 0.0;
 
-	#pragma omp parallel for schedule(static)
-	for (y = 0; y < h - 1; y++) {
-		float *b0 = bufs + 2 * (size_t)omp_get_thread_num() * (size_t)w;
-		const float *r = src_row(src, y, b0), *r1 = src_row(src, y + 1, b0 + w);
-		const uint8_t *m = mask ? mask + (size_t)y * (size_t)w : NULL;
-		double all = 0.0, at_edge = 0.0, nall = 0.0, nat = 0.0;
-		int x, row_edge = y % JPEG_BLOCK == JPEG_BLOCK - 1;
+	#pragma omp parallel
+	{
+		int t = omp_get_thread_num(), y0, y1, yy;
+		float *b[2];
+		const float *r, *r1;
 
-		/* steps right (x to x + 1) and down (y to y + 1) from every texel */
-		#pragma omp simd reduction(+:all, nall)
-		for (x = 0; x < w - 1; x++) {
-			float on = m ? (float)(m[x] & m[x + 1] & m[x + (size_t)w]) : 1.0f;
-			float dx = r[x + 1] - r[x];
+		b[0] = bufs + 2 * (size_t)t * (size_t)w;
+		b[1] = b[0] + w;
+		thread_band(h, t, omp_get_num_threads(), &y0, &y1);
+		r = y0 < y1 ? src_row(src, y0, b[0]) : NULL;
+		for (yy = y0; yy < y1; yy++) {
+			const uint8_t *m = mask ? mask + (size_t)yy * (size_t)w : NULL;
+			double all = 0.0, at_edge = 0.0, nall = 0.0, nat = 0.0, *acc = rows + 8 * (size_t)yy;
+			int x, row_edge = yy % JPEG_BLOCK == JPEG_BLOCK - 1;
 
-			all += (double)(on * dx * dx);
-			nall += on;
+			memset(acc, 0, 8 * sizeof(double));
+			scan_row_values(r, m, w, acc);
+			/* steps right (x to x + 1) from every texel with both ends masked */
+			#pragma omp simd reduction(+:all, nall)
+			for (x = 0; x < w - 1; x++) {
+				float on = m ? (float)(m[x] & m[x + 1]) : 1.0f;
+				float dx = r[x + 1] - r[x];
+
+				all += (double)(on * dx * dx);
+				nall += on;
+			}
+			for (x = JPEG_BLOCK - 1; x < w - 1; x += JPEG_BLOCK) {
+				float on = m ? (float)(m[x] & m[x + 1]) : 1.0f;
+				float dx = r[x + 1] - r[x];
+
+				at_edge += (double)(on * dx * dx);
+				nat += on;
+			}
+			acc[0] = all - at_edge;
+			acc[1] = at_edge;
+			acc[2] = nall - nat;
+			acc[3] = nat;
+			if (yy + 1 < h) {
+				/* steps down; the row below goes in the buffer the row above is not in */
+				r1 = src_row(src, yy + 1, r == b[0] ? b[1] : b[0]);
+				all = nall = 0.0;
+				#pragma omp simd reduction(+:all, nall)
+				for (x = 0; x < w; x++) {
+					float on = m ? (float)(m[x] & m[x + (size_t)w]) : 1.0f;
+					float dy = r1[x] - r[x];
+
+					all += (double)(on * dy * dy);
+					nall += on;
+				}
+				acc[row_edge] += all;
+				acc[2 + row_edge] += nall;
+				r = r1;
+			}
 		}
-		for (x = JPEG_BLOCK - 1; x < w - 1; x += JPEG_BLOCK) {
-			float on = m ? (float)(m[x] & m[x + 1] & m[x + (size_t)w]) : 1.0f;
-			float dx = r[x + 1] - r[x];
-
-			at_edge += (double)(on * dx * dx);
-			nat += on;
-		}
-		rows[4 * (size_t)y] = all - at_edge;
-		rows[4 * (size_t)y + 1] = at_edge;
-		rows[4 * (size_t)y + 2] = nall - nat;
-		rows[4 * (size_t)y + 3] = nat;
-		all = nall = 0.0;
-		#pragma omp simd reduction(+:all, nall)
-		for (x = 0; x < w - 1; x++) {
-			float on = m ? (float)(m[x] & m[x + 1] & m[x + (size_t)w]) : 1.0f;
-			float dy = r1[x] - r[x];
-
-			all += (double)(on * dy * dy);
-			nall += on;
-		}
-		rows[4 * (size_t)y + row_edge] += all;
-		rows[4 * (size_t)y + 2 + row_edge] += nall;
 	}
-	for (y = 0; y < h - 1; y++) {
-		inner += rows[4 * (size_t)y];
-		edge += rows[4 * (size_t)y + 1];
-		ninner += rows[4 * (size_t)y + 2];
-		nedge += rows[4 * (size_t)y + 3];
+	memset(out, 0, sizeof(*out));
+	for (y = 0; y < h; y++) {
+		const double *acc = rows + 8 * (size_t)y;
+
+		inner += acc[0];
+		edge += acc[1];
+		ninner += acc[2];
+		nedge += acc[3];
+		out->sum += acc[4];
+		out->count += acc[5];
+		bad += acc[6];
 	}
-	if (!(nedge > 0.0) || !(ninner > 0.0) || !(inner > 0.0))
-		return 1.0;
-	return (edge / nedge) / (inner / ninner);
+	out->nonfinite = bad > 0.0;
+	out->blockiness = nedge > 0.0 && ninner > 0.0 && inner > 0.0 ? (edge / nedge) / (inner / ninner) : 1.0;
 }
 
 /*
@@ -607,18 +658,19 @@ static void prepare_row(struct level0_ws *ws, int w, int h, int p)
 	if (b < 0)
 		return;
 	if (ws->edge_row != b) {
-		/* excess steps across edge row b, from rows b - 6 .. b + 5 */
-		float *rows[12];
+		/* excess steps across edge row b, from rows b - 6 .. b + 5 (as edge_correction) */
+		const float *r[12];
 		int k;
 
 		for (k = 0; k < 12; k++)
-			rows[k] = ring_row(ws->filled, w, b - 6 + k);
+			r[k] = ring_row(ws->filled, w, b - 6 + k);
+		#pragma omp simd
 		for (x = 0; x < w; x++) {
-			float col[12];
+			float above = fabsf((r[2][x] - r[1][x]) - 0.5f * ((r[1][x] - r[0][x]) + (r[3][x] - r[2][x])));
+			float at = (r[6][x] - r[5][x]) - 0.5f * ((r[5][x] - r[4][x]) + (r[7][x] - r[6][x]));
+			float below = fabsf((r[10][x] - r[9][x]) - 0.5f * ((r[9][x] - r[8][x]) + (r[11][x] - r[10][x])));
 
-			for (k = 0; k < 12; k++)
-				col[k] = rows[k][x];
-			ws->edge[x] = edge_correction(col + 6, 1);
+			ws->edge[x] = shrink(at, DEBLOCK_ACTIVITY * (above > below ? above : below));
 		}
 		ws->edge_row = b;
 	}
@@ -687,6 +739,9 @@ struct bands {
 	double energy[MAX_BANDS];	/* summed over planes */
 	int nbands;
 	double blockiness;		/* mean over planes */
+	double mean;			/* of the masked texels, over planes */
+	double count;			/* masked texels per plane */
+	int nonfinite;			/* some masked texel is NaN or Inf */
 };
 
 /*
@@ -703,7 +758,7 @@ static int band_energies(const struct plane_src *planes, int nplanes, const uint
 	float *wsf = malloc(LEVEL0_FLOATS(w) * (size_t)nthreads * sizeof(float));
 	uint8_t *wsb = malloc(2 * (size_t)w * (size_t)nthreads);
 	uint8_t *m = mask ? malloc(n1 + 1) : NULL, *mnext = mask ? malloc(n1 / 4 + 1) : NULL;
-	double *rows = malloc((size_t)h * 4 * sizeof(double));
+	double *rows = malloc((size_t)h * 8 * sizeof(double));
 	struct pp_level lv[PP_MAX_LEVELS];
 	int nlv = 0;
 
@@ -715,8 +770,19 @@ static int band_energies(const struct plane_src *planes, int nplanes, const uint
 	out->nbands = max_bands;
 	for (p = 0; p < nplanes; p++) {
 		int lw = w, lh = h;
+		struct scan sc;
 
-		out->blockiness += blockiness(&planes[p], mask, wsf, rows) / nplanes;
+		scan_plane(&planes[p], mask, wsf, rows, &sc);
+		out->blockiness += sc.blockiness / nplanes;
+		out->mean += sc.count > 0.0 ? sc.sum / sc.count / nplanes : 0.0;
+		out->count = sc.count;
+		if (sc.nonfinite || !(sc.count > 0.0)) {
+			/* nothing to filter: the caller reports which */
+			out->nonfinite |= sc.nonfinite;
+			out->nbands = 0;
+			ret = 0;
+			goto cleanup;
+		}
 		pp_release(lv, nlv);
 		nlv = 0;
 		if (mask && (nlv = pull_push(&planes[p], mask, wsf, lv)) < 0) {
@@ -827,43 +893,14 @@ static int check_plane_args(const void *p, int w, int h, const char *what, struc
 	return 0;
 }
 
-/* Mean of the masked texels over all planes; -1 on NaN/Inf or an empty mask. */
-static int masked_mean(const struct plane_src *planes, int nplanes, const uint8_t *mask,
-		       const char *what, double *mean, struct error *err)
+/* NaN/Inf or an empty mask found by the scan, as an error; 0 if neither. */
+static int scan_error(const struct bands *bands, const char *what, struct error *err)
 {
-	int w = planes[0].w, h = planes[0].h, p, y, bad = 0;
-	double sum = 0.0, count = 0.0;
-	float *buf = malloc((size_t)w * (size_t)omp_get_max_threads() * sizeof(float));
-
-	if (!buf)
-		return error_set(err, ERR_NOMEM, "out of memory measuring a %dx%d map", w, h);
-	for (p = 0; p < nplanes; p++) {
-		#pragma omp parallel for schedule(static) reduction(+:sum, count, bad)
-		for (y = 0; y < h; y++) {
-			const float *r = src_row(&planes[p], y, buf + (size_t)omp_get_thread_num() * (size_t)w);
-			const uint8_t *m = mask ? mask + (size_t)y * (size_t)w : NULL;
-			double s = 0.0, c = 0.0;
-			int x;
-
-			for (x = 0; x < w; x++) {
-				if (m && !m[x])
-					continue;
-				if (!isfinite(r[x]))
-					bad = 1;
-				s += r[x];
-				c += 1.0;
-			}
-			sum += s;
-			count += c;
-		}
-	}
-	free(buf);
-	if (bad)
+	if (bands->nonfinite)
 		return error_set(err, ERR_FORMAT, "cannot measure %s: the map holds NaN or Inf", what);
-	if (!(count > 0.0))
+	if (!(bands->count > 0.0))
 		return error_set(err, ERR_FORMAT, "cannot measure %s: no texel is inside the mask",
 				 what);
-	*mean = sum / count;
 	return 0;
 }
 
@@ -871,11 +908,11 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 			       const char *what, struct sharpness_result *out, struct error *err)
 {
 	struct bands bands;
-	double mean, total = 0.0;
+	double total = 0.0;
 	int b;
 
-	if (masked_mean(planes, nplanes, mask, what, &mean, err) ||
-	    band_energies(planes, nplanes, mask, MAX_BANDS, &bands, err))
+	if (band_energies(planes, nplanes, mask, MAX_BANDS, &bands, err) ||
+	    scan_error(&bands, what, err))
 		return -1;
 	if (bands.nbands < REFERENCE_BAND + 1)
 		return error_set(err, ERR_FORMAT, "cannot measure %s: the mask leaves too few "
@@ -883,7 +920,7 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	for (b = 0; b <= REFERENCE_BAND; b++)
 		total += bands.energy[b];
 	/* flat: nothing above float rounding of the mean level */
-	if (!(total > 1e-12 * (mean * mean + 1e-12)))
+	if (!(total > 1e-12 * (bands.mean * bands.mean + 1e-12)))
 		return error_set(err, ERR_FORMAT, "cannot measure %s: the map is flat", what);
 	out->nbands = bands.nbands;
 	for (b = 0; b < MAX_BANDS; b++)
@@ -925,12 +962,11 @@ int measure_normal_detail(const float *xyz, int w, int h, const uint8_t *mask,
 {
 	struct plane_src slopes[2] = { { NULL, xyz, 0, w, h }, { NULL, xyz, 1, w, h } };
 	struct bands bands;
-	double mean;
 
 	*strength = 0.0;
 	if (check_plane_args(xyz, w, h, "normal detail", err) ||
-	    masked_mean(slopes, 2, mask, "normal detail", &mean, err) ||
-	    band_energies(slopes, 2, mask, 1, &bands, err))
+	    band_energies(slopes, 2, mask, 1, &bands, err) ||
+	    scan_error(&bands, "normal detail", err))
 		return -1;
 	if (bands.nbands < 1)
 		return error_set(err, ERR_FORMAT, "cannot measure normal detail: too few texels "
