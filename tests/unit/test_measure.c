@@ -6,6 +6,7 @@
  * albedo * AO^k (the slope k comes back).  Real maps: test_measure_real.c.
  */
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -13,6 +14,7 @@
 #include "check/measure.h"
 #include "core/resample.h"
 #include "core/sampling.h"
+#include "measure_fixtures.h"
 #include "test.h"
 
 #define PI 3.14159265358979323846
@@ -33,50 +35,20 @@ static float *white_noise(int w, int h, uint32_t seed)
 	return p;
 }
 
-/* Downsamples by k and back up, both with Lanczos-3: band-limited at 1/k. */
-static float *band_limit(const float *src, int w, int h, int k)
+/* Band-limited copy: down by k and back up (measure_fixtures.h). */
+static float *band_limited(const float *src, int w, int h, int k)
 {
-	float *small = malloc((size_t)(w / k) * (h / k) * sizeof(float));
 	float *out = malloc((size_t)w * h * sizeof(float));
-	struct error err = ERROR_INIT;
 
-	CHECK_OK(resample_plane(src, w, h, small, w / k, h / k, RESAMPLE_LANCZOS3, &err), &err);
-	CHECK_OK(resample_plane(small, w / k, h / k, out, w, h, RESAMPLE_LANCZOS3, &err), &err);
-	free(small);
+	band_limit(src, out, w, h, k);
 	return out;
 }
 
-/* Separable Gaussian blur, sigma in texels, clamped borders. */
-static float *gaussian_blur(const float *src, int w, int h, double sigma)
+static float *blurred(const float *src, int w, int h, double sigma)
 {
-	int r = (int)ceil(4.0 * sigma), x, y, k;
-	float *tmp = malloc((size_t)w * h * sizeof(float)), *out = malloc((size_t)w * h * sizeof(float));
-	double *kw = malloc((size_t)(2 * r + 1) * sizeof(double)), sum = 0.0;
+	float *out = malloc((size_t)w * h * sizeof(float));
 
-	for (k = -r; k <= r; k++)
-		sum += kw[k + r] = exp(-0.5 * k * k / (sigma * sigma));
-	for (k = 0; k <= 2 * r; k++)
-		kw[k] /= sum;
-	for (y = 0; y < h; y++)
-		for (x = 0; x < w; x++) {
-			double a = 0.0;
-			for (k = -r; k <= r; k++) {
-				int xx = x + k < 0 ? 0 : x + k >= w ? w - 1 : x + k;
-				a += kw[k + r] * src[(size_t)y * w + xx];
-			}
-			tmp[(size_t)y * w + x] = (float)a;
-		}
-	for (y = 0; y < h; y++)
-		for (x = 0; x < w; x++) {
-			double a = 0.0;
-			for (k = -r; k <= r; k++) {
-				int yy = y + k < 0 ? 0 : y + k >= h ? h - 1 : y + k;
-				a += kw[k + r] * tmp[(size_t)yy * w + x];
-			}
-			out[(size_t)y * w + x] = (float)a;
-		}
-	free(tmp);
-	free(kw);
+	gaussian_blur(src, out, w, h, sigma);
 	return out;
 }
 
@@ -126,7 +98,7 @@ static double er_of(const float *p, int w, int h, const uint8_t *mask)
 static void white_noise_reads_its_band_limit(void)
 {
 	int w = 512, h = 512;
-	float *n = white_noise(w, h, 1), *d2 = band_limit(n, w, h, 2), *d4 = band_limit(n, w, h, 4);
+	float *n = white_noise(w, h, 1), *d2 = band_limited(n, w, h, 2), *d4 = band_limited(n, w, h, 4);
 
 	CHECK_NEAR(er_of(n, w, h, NULL), 1.0, 0.02);
 	CHECK_NEAR(er_of(d2, w, h, NULL), 0.5, 0.05);
@@ -139,8 +111,8 @@ static void white_noise_reads_its_band_limit(void)
 static void natural_texture_reads_its_band_limit(void)
 {
 	int w = 512, h = 512;
-	float *t = pink_texture(w, h, 7), *d2 = band_limit(t, w, h, 2), *d4 = band_limit(t, w, h, 4);
-	float *g1 = gaussian_blur(t, w, h, 1.0);
+	float *t = pink_texture(w, h, 7), *d2 = band_limited(t, w, h, 2), *d4 = band_limited(t, w, h, 4);
+	float *g1 = blurred(t, w, h, 1.0);
 
 	CHECK(er_of(t, w, h, NULL) > 0.9);
 	CHECK_NEAR(er_of(d2, w, h, NULL), 0.5, 0.125);
@@ -155,7 +127,7 @@ static void natural_texture_reads_its_band_limit(void)
 static void contrast_and_offset_do_not_matter(void)
 {
 	int w = 256, h = 256;
-	float *t = pink_texture(w, h, 3), *d = band_limit(t, w, h, 2);
+	float *t = pink_texture(w, h, 3), *d = band_limited(t, w, h, 2);
 	float *s = malloc((size_t)w * h * sizeof(float));
 	double base = er_of(d, w, h, NULL);
 	size_t i;
@@ -207,7 +179,7 @@ static void flat_and_bad_maps_fail(void)
 static void mask_decides_which_texels_count(void)
 {
 	int w = 512, h = 256, x, y;
-	float *sharp = white_noise(w, h, 11), *soft = band_limit(sharp, w, h, 4);
+	float *sharp = white_noise(w, h, 11), *soft = band_limited(sharp, w, h, 4);
 	float *mix = malloc((size_t)w * h * sizeof(float));
 	uint8_t *left = calloc((size_t)w * h, 1), *right = calloc((size_t)w * h, 1);
 
@@ -305,7 +277,7 @@ static void jpeg_blocks_are_not_detail(void)
 
 	for (i = 0; i < (size_t)w * h; i++)
 		t[i] = 0.5f + 0.05f * (t[i] - 2.5f);
-	d4 = band_limit(t, w, h, 4);
+	d4 = band_limited(t, w, h, 4);
 	clean = er_of(d4, w, h, NULL);
 	jpeg_like(d4, w, h, 10);
 	CHECK_OK(measure_sharpness(d4, w, h, NULL, &r, &err), &err);
@@ -327,6 +299,27 @@ static void deterministic(void)
 	CHECK(memcmp(&a, &b, sizeof(a)) == 0);
 	CHECK(a.nbands >= 3 && a.nbands <= 8);
 	free(t);
+}
+
+/* Big enough (2^21 texels) for the passes to run threaded: 1 and 2 threads agree to the bit. */
+static void thread_count_does_not_matter(void)
+{
+	int w = 2048, h = 1024, x, y;
+	float *t = white_noise(w, h, 17);
+	uint8_t *mask = malloc((size_t)w * h);
+	struct sharpness_result one, two;
+	struct error err = ERROR_INIT;
+
+	for (y = 0; y < h; y++)
+		for (x = 0; x < w; x++)
+			mask[(size_t)y * w + x] = (x / 300 + y / 200) % 3 != 0;
+	omp_set_num_threads(1);
+	CHECK_OK(measure_sharpness(t, w, h, mask, &one, &err), &err);
+	omp_set_num_threads(2);
+	CHECK_OK(measure_sharpness(t, w, h, mask, &two, &err), &err);
+	CHECK(memcmp(&one, &two, sizeof(one)) == 0);
+	free(t);
+	free(mask);
 }
 
 /* -- normal maps ------------------------------------------------------- */
@@ -356,7 +349,7 @@ static float *normals_of(const float *height, int w, int h, double gain)
 static void normal_detail_goes_with_blur(void)
 {
 	int w = 256, h = 256;
-	float *t = pink_texture(w, h, 21), *b = gaussian_blur(t, w, h, 1.0);
+	float *t = pink_texture(w, h, 21), *b = blurred(t, w, h, 1.0);
 	float *n = normals_of(t, w, h, 0.1), *nb = normals_of(b, w, h, 0.1), *flat;
 	struct sharpness_result rs, rb;
 	struct error err = ERROR_INIT;
@@ -400,7 +393,7 @@ static void synthetic_pair(int w, int h, float **albedo, float **ao)
 	float lo = 1e9f, hi = -1e9f;
 	size_t i, n = (size_t)w * h;
 
-	ob = gaussian_blur(o, w, h, 3.0);
+	ob = blurred(o, w, h, 3.0);
 	for (i = 0; i < n; i++) {
 		lo = ob[i] < lo ? ob[i] : lo;
 		hi = ob[i] > hi ? ob[i] : hi;
@@ -579,6 +572,7 @@ TEST_MAIN("measure",
 	  T(mask_decides_which_texels_count),
 	  T(jpeg_blocks_are_not_detail),
 	  T(deterministic),
+	  T(thread_count_does_not_matter),
 	  T(normal_detail_goes_with_blur),
 	  T(baked_ao_slope_comes_back),
 	  T(baked_ao_mask_and_outliers),

@@ -35,6 +35,7 @@
 #include "io/color.h"
 #include "io/image_io.h"
 #include "io/mesh_io.h"
+#include "measure_fixtures.h"
 #include "test.h"
 
 /* The default face-map threshold proposed for rules/default.rules. */
@@ -141,45 +142,6 @@ static float *decoded_normals(float *const rgb[3], int w, int h)
 	return xyz;
 }
 
-/* Separable Gaussian blur, sigma in texels, clamped borders. */
-static void gaussian_blur(const float *src, float *out, int w, int h, double sigma)
-{
-	int r = (int)ceil(4.0 * sigma), x, y, k;
-	float *tmp = malloc((size_t)w * h * sizeof(float));
-	double *kw = malloc((size_t)(2 * r + 1) * sizeof(double)), sum = 0.0;
-
-	for (k = -r; k <= r; k++)
-		sum += kw[k + r] = exp(-0.5 * k * k / (sigma * sigma));
-	for (k = 0; k <= 2 * r; k++)
-		kw[k] /= sum;
-	for (y = 0; y < h; y++) {
-		const float *row = src + (size_t)y * w;
-		for (x = 0; x < w; x++) {
-			float a = 0.0f;
-			if (x >= r && x + r < w)
-				for (k = -r; k <= r; k++)
-					a += (float)kw[k + r] * row[x + k];
-			else
-				for (k = -r; k <= r; k++)
-					a += (float)kw[k + r] * row[x + k < 0 ? 0 : x + k >= w ? w - 1 : x + k];
-			tmp[(size_t)y * w + x] = a;
-		}
-	}
-	for (y = 0; y < h; y++) {
-		float *o = out + (size_t)y * w;
-		for (x = 0; x < w; x++)
-			o[x] = 0.0f;
-		for (k = -r; k <= r; k++) {
-			int yy = y + k < 0 ? 0 : y + k >= h ? h - 1 : y + k;
-			const float *row = tmp + (size_t)yy * w;
-			for (x = 0; x < w; x++)
-				o[x] += (float)kw[k + r] * row[x];
-		}
-	}
-	free(tmp);
-	free(kw);
-}
-
 enum degradation { ORIGINAL, DOWN2, DOWN4, BLUR1, BLUR2, NDEGRADATIONS };
 static const char *const degradation_name[NDEGRADATIONS] = {
 	"original", "down 2 + up", "down 4 + up", "gauss sigma 1", "gauss sigma 2"
@@ -187,20 +149,13 @@ static const char *const degradation_name[NDEGRADATIONS] = {
 
 static void degrade(const float *src, float *out, int w, int h, enum degradation d)
 {
-	struct error err = ERROR_INIT;
-	int k = d == DOWN2 ? 2 : 4;
-	float *small;
-
 	switch (d) {
 	case ORIGINAL:
 		memcpy(out, src, (size_t)w * h * sizeof(float));
 		break;
 	case DOWN2:
 	case DOWN4:
-		small = malloc((size_t)(w / k) * (h / k) * sizeof(float));
-		CHECK_OK(resample_plane(src, w, h, small, w / k, h / k, RESAMPLE_LANCZOS3, &err), &err);
-		CHECK_OK(resample_plane(small, w / k, h / k, out, w, h, RESAMPLE_LANCZOS3, &err), &err);
-		free(small);
+		band_limit(src, out, w, h, d == DOWN2 ? 2 : 4);
 		break;
 	case BLUR1:
 	case BLUR2:

@@ -30,7 +30,8 @@
 #define MIN_MAP_SIZE 64		/* three levels of at least MIN_LEVEL_SIZE */
 #define NORMAL_MIN_Z 0.05f	/* slopes of steeper normals are clamped */
 #define RING_ROWS 32		/* rows kept per ring: a power of two >= 2 * HB_RADIUS + 1 */
-#define PARALLEL_TEXELS (1 << 16)	/* smaller levels run on one thread */
+#define PARALLEL_TEXELS (1 << 21)	/* smaller passes run on one thread: starting and
+					   joining threads costs more than they save */
 
 static inline int clampi(int v, int lo, int hi)
 {
@@ -299,7 +300,7 @@ static void scan_plane(const struct plane_src *src, const uint8_t *mask, float *
 	double edge = 0.0, inner = 0.0, nedge = 0.0, ninner = 0.0, bad = 0.0;
 	int w = src->w, h = src->h, y;
 
-	#pragma omp parallel
+	#pragma omp parallel if ((size_t)w * (size_t)h >= PARALLEL_TEXELS)
 	{
 		int t = omp_get_thread_num(), y0, y1, yy;
 		float *b[2];
@@ -492,7 +493,7 @@ static int pull_push(const struct plane_src *src, const uint8_t *mask, float *bu
 	n = 1;
 	if (!lv[0].v || !lv[0].wt)
 		goto nomem;
-	#pragma omp parallel for schedule(static)
+	#pragma omp parallel for schedule(static) if ((size_t)w * (size_t)h >= PARALLEL_TEXELS)
 	for (y = 0; y < lv[0].h; y++) {
 		float *b0 = bufs + 2 * (size_t)omp_get_thread_num() * (size_t)w;
 		int ya = 2 * y, yb = 2 * y + 1 < h ? 2 * y + 1 : 2 * y, x;
@@ -696,7 +697,7 @@ static void level0(const struct plane_src *src, const uint8_t *mask, const struc
 	float taps[HB_TAPS];
 
 	halfband_taps(taps);
-	#pragma omp parallel num_threads(nthreads)
+	#pragma omp parallel num_threads(nthreads) if ((size_t)w * (size_t)h >= PARALLEL_TEXELS)
 	{
 		int t = omp_get_thread_num(), y0, y1, y, fhave, phave;
 		struct level0_ws ws;
