@@ -22,9 +22,12 @@ static inline float luminance709(float r, float g, float b)
 /*
  * Baked-in AO: regress log(diffuse luminance) on log(AO) over masked texels
  * where both are above a floor, with a robust estimator; k ~ 1 means AO was
- * multiplied in, k ~ 0 clean.  'ao' has the diffuse map's size (the caller
- * resamples).  Fails (ERR_FORMAT) when fewer than min texels qualify or the
- * AO has no spread to regress on.
+ * multiplied in, k ~ 0 clean.  The fit is within UV islands (each connected
+ * part of the mask has its own intercept; no mask: one island), so albedo
+ * differences between pieces do not read as AO.  'diffuse_lum' is linear,
+ * 'ao' linear and of the diffuse map's size (the caller resamples).  Fails
+ * (ERR_FORMAT) when fewer than 256 texels qualify or the AO has no spread
+ * to regress on.  Method and validation: docs/measurements.md.
  */
 struct baked_ao_result {
 	double k;		/* slope */
