@@ -119,8 +119,13 @@ static int lookup(const char *sub, const char *relative, char *out, size_t outsi
 	for (i = 0; i < n; i++) {
 		int len = snprintf(out, outsize, "%s/%s%s%s", roots[i], sub,
 				   relative ? "/" : "", relative ? relative : "");
-		if (len > 0 && (size_t)len < outsize && exists(out))
+		if (len > 0 && (size_t)len < outsize && exists(out)) {
+			char clean[PATH_MAX];
+			/* reports show the path: '/usr/share/lightable/rules', not 'bin/../share/...' */
+			if (realpath(out, clean) && strlen(clean) < outsize)
+				memcpy(out, clean, strlen(clean) + 1);
 			return 0;
+		}
 	}
 	return error_set(err, ERR_NOTFOUND,
 			 "cannot find the tool's '%s/%s' (set LIGHTABLE_DATA to the install's share/lightable)",
