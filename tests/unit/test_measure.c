@@ -301,6 +301,42 @@ static void deterministic(void)
 	free(t);
 }
 
+/* Odd sizes and awkward masks: finite answers in range, or a clear refusal. */
+static void odd_sizes_and_thin_masks(void)
+{
+	int w = 203, h = 131, x, y;
+	float *t = white_noise(w, h, 23), *xyz = malloc((size_t)w * h * 3 * sizeof(float));
+	uint8_t *mask = malloc((size_t)w * h);
+	struct sharpness_result r;
+	struct error err = ERROR_INIT;
+	size_t i;
+
+	for (y = 0; y < h; y++)
+		for (x = 0; x < w; x++)
+			mask[(size_t)y * w + x] = (x * x + y * y) % 7 != 0 || x > 150;
+	CHECK_OK(measure_sharpness(t, w, h, mask, &r, &err), &err);
+	CHECK(r.effective_resolution >= 0.25 && r.effective_resolution <= 1.0);
+	for (i = 0; i < (size_t)w * h; i++) {
+		xyz[3 * i] = 0.3f * (t[i] - 0.5f);
+		xyz[3 * i + 1] = 0.1f;
+		xyz[3 * i + 2] = 0.95f;
+	}
+	CHECK_OK(measure_normal_sharpness(xyz, w, h, mask, &r, &err), &err);
+	CHECK(r.effective_resolution >= 0.25 && r.effective_resolution <= 1.0);
+	/* a mask of thin stripes leaves nothing at quarter resolution */
+	for (y = 0; y < h; y++)
+		for (x = 0; x < w; x++)
+			mask[(size_t)y * w + x] = x % 6 < 3;
+	CHECK(measure_sharpness(t, w, h, mask, &r, &err) == -1);
+	CHECK(err.code == ERR_FORMAT && strstr(err.msg, "too small"));
+	error_clear(&err);
+	memset(mask, 0, (size_t)w * h);
+	CHECK(measure_sharpness(t, w, h, mask, &r, &err) == -1 && strstr(err.msg, "no texel"));
+	free(t);
+	free(xyz);
+	free(mask);
+}
+
 /* Big enough (2^21 texels) for the passes to run threaded: 1 and 2 threads agree to the bit. */
 static void thread_count_does_not_matter(void)
 {
@@ -573,6 +609,7 @@ TEST_MAIN("measure",
 	  T(jpeg_blocks_are_not_detail),
 	  T(deterministic),
 	  T(thread_count_does_not_matter),
+	  T(odd_sizes_and_thin_masks),
 	  T(normal_detail_goes_with_blur),
 	  T(baked_ao_slope_comes_back),
 	  T(baked_ao_mask_and_outliers),

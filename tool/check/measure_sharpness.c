@@ -916,8 +916,9 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	    scan_error(&bands, what, err))
 		return -1;
 	if (bands.nbands < REFERENCE_BAND + 1)
-		return error_set(err, ERR_FORMAT, "cannot measure %s: the mask leaves too few "
-				 "texels at 1/%d resolution", what, 1 << bands.nbands);
+		return error_set(err, ERR_FORMAT, "cannot measure %s: the mask's islands are too "
+				 "small (too few texels at 1/%d of the map's resolution)", what,
+				 1 << bands.nbands);
 	for (b = 0; b <= REFERENCE_BAND; b++)
 		total += bands.energy[b];
 	/* flat: nothing above float rounding of the mean level */
