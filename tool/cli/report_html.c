@@ -2,7 +2,7 @@
  * report_html.c - the --html report (see report_html.h for what it draws).
  *
  * Invariant: the page is self-contained and every byte of text that came
- * from the run goes through put_text() (HTML-escaped).  Pictures are built
+ * from the run goes through markup_put_escaped() (HTML-escaped).  Pictures are built
  * here as small float images, written as 8-bit PNG by image_write to a
  * temporary file, and streamed into the page as base64; the temporary file
  * is removed at once.  The page itself is written to a temporary sibling and
@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 #include "cli/report_html.h"
+#include "cli/reports.h"
 #include "core/fsutil.h"
 #include "io/image_io.h"
 
@@ -25,27 +26,6 @@
 #endif
 
 /* -- text ----------------------------------------------------------------- */
-
-static void put_text(FILE *f, const char *s)
-{
-	for (; *s; s++) {
-		unsigned char c = (unsigned char)*s;
-
-		switch (c) {
-		case '&': fputs("&amp;", f); break;
-		case '<': fputs("&lt;", f); break;
-		case '>': fputs("&gt;", f); break;
-		case '"': fputs("&quot;", f); break;
-		case '\'': fputs("&#39;", f); break;
-		default:
-			/* control characters have no business in a name; show them */
-			if (c < 0x20 && c != '\t' && c != '\n')
-				fputs("&#xFFFD;", f);
-			else
-				fputc(c, f);
-		}
-	}
-}
 
 /* A number for people: three significant digits (whole numbers up to a
  * billion, not "1e+03"), a dash when not finite. */
@@ -268,7 +248,7 @@ static void put_region_boxes(FILE *f, const struct check_file *cf)
 		h = 100.0 * (fd->y1 - fd->y0 + 1) / cf->height;
 		fprintf(f, "<span class=\"box %s\" style=\"left:%.2f%%;top:%.2f%%;width:%.2f%%;height:%.2f%%\" title=\"",
 			severity_name(fd->severity), l, t, w, h);
-		put_text(f, fd->check);
+		markup_put_escaped(f, fd->check);
 		fputs("\"></span>", f);
 	}
 }
@@ -287,7 +267,7 @@ static int put_pictures(FILE *f, const struct check_file *cf, struct error *err)
 		if (make_thumbnail_rgb(&cf->thumbnail, &rgb, err))
 			return -1;
 		fputs("<figure><div class=\"pic\"><img class=\"thumbnail\" alt=\"thumbnail of ", f);
-		put_text(f, cf->path);
+		markup_put_escaped(f, cf->path);
 		fprintf(f, "\" width=\"%d\" height=\"%d\" src=\"", rgb.width, rgb.height);
 		if (put_png_data_uri(f, &rgb, err)) {
 			image_release(&rgb);
@@ -304,7 +284,7 @@ static int put_pictures(FILE *f, const struct check_file *cf, struct error *err)
 		if (make_heat_overlay(&cf->thumbnail, &cf->heatmap, &rgb, err))
 			return -1;
 		fputs("<figure><div class=\"pic\"><img class=\"heatmap\" alt=\"where ", f);
-		put_text(f, cf->path);
+		markup_put_escaped(f, cf->path);
 		fprintf(f, " fails\" width=\"%d\" height=\"%d\" src=\"", rgb.width, rgb.height);
 		if (put_png_data_uri(f, &rgb, err)) {
 			image_release(&rgb);
@@ -356,7 +336,7 @@ static void put_vline(FILE *f, double linear, const char *colour, const char *da
 	fprintf(f, "<text x=\"%.1f\" y=\"%d\" fill=\"%s\" text-anchor=\"%s\" class=\"lbl\">",
 		anchor_end ? x - 4 : x + 4, PLOT_T + 12 + 13 * label_row, colour,
 		anchor_end ? "end" : "start");
-	put_text(f, label);
+	markup_put_escaped(f, label);
 	fputs("</text>\n", f);
 }
 
@@ -379,7 +359,7 @@ static void put_histogram(FILE *f, const struct check_file *cf)
 	fputs("<figure class=\"histo\"><svg class=\"histogram\" xmlns=\"http://www.w3.org/2000/svg\" ", f);
 	fprintf(f, "viewBox=\"0 0 %d %d\" width=\"%d\" height=\"%d\" role=\"img\">\n", SVG_W, SVG_H, SVG_W, SVG_H);
 	fputs("<title>linear luminance histogram of ", f);
-	put_text(f, cf->path);
+	markup_put_escaped(f, cf->path);
 	fputs("</title>\n", f);
 	fprintf(f, "<rect x=\"%d\" y=\"%d\" width=\"%.0f\" height=\"%.0f\" class=\"plotbg\"/>\n",
 		PLOT_L, PLOT_T, pw, ph);
@@ -502,7 +482,7 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 	}
 	if (cf->colorspace[0]) {
 		put_row_start(f, "decoded from");
-		put_text(f, cf->colorspace);
+		markup_put_escaped(f, cf->colorspace);
 		fputs("</td></tr>\n", f);
 	}
 	if (m->coverage > 0) {
@@ -538,7 +518,7 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 			num(c, sizeof(c), m->baked_ao_k_high), num(d, sizeof(d), m->baked_ao_r));
 		if (m->baked_ao_source[0]) {
 			fputs(", against ", f);
-			put_text(f, m->baked_ao_source);
+			markup_put_escaped(f, m->baked_ao_source);
 		}
 		fputs("<div class=\"sub\">diffuse &#8776; albedo &#215; AO<sup>k</sup>: 0 clean, 1 AO multiplied in</div>", f);
 	} else {
@@ -594,12 +574,12 @@ static void put_findings(FILE *f, const struct check_file *cf)
 			continue;
 		fprintf(f, "<tr class=\"finding %s\"><td><span class=\"pill %s\">%s</span></td><td class=\"check\">",
 			severity_name(fd->severity), severity_name(fd->severity), severity_name(fd->severity));
-		put_text(f, fd->check);
+		markup_put_escaped(f, fd->check);
 		fputs("</td><td>", f);
-		put_text(f, fd->message);
+		markup_put_escaped(f, fd->message);
 		if (fd->rule[0]) {
 			fputs("<div class=\"sub\">", f);
-			put_text(f, fd->rule);
+			markup_put_escaped(f, fd->rule);
 			fputs("</div>", f);
 		}
 		fprintf(f, "</td><td class=\"n\">%s</td><td class=\"n\">%s",
@@ -631,30 +611,30 @@ static int put_file(FILE *f, const struct check_file *cf, int index, struct erro
 	fprintf(f, "<section class=\"file\" id=\"file-%d\">\n<h2>", index + 1);
 	put_status_badge(f, cf);
 	fputs(" <span class=\"path\">", f);
-	put_text(f, cf->path);
+	markup_put_escaped(f, cf->path);
 	fputs("</span></h2>\n<p class=\"meta\">", f);
 	if (cf->role[0]) {
 		fputs("role <b>", f);
-		put_text(f, cf->role);
+		markup_put_escaped(f, cf->role);
 		fputs("</b>", f);
 	}
 	if (cf->material_role[0]) {
 		fputs(cf->role[0] ? " on <b>" : "on <b>", f);
-		put_text(f, cf->material_role);
+		markup_put_escaped(f, cf->material_role);
 		fputs("</b>", f);
 	}
 	if (cf->asset[0]) {
 		fputs(cf->role[0] ? " &#183; asset " : "asset ", f);
-		put_text(f, cf->asset);
+		markup_put_escaped(f, cf->asset);
 		if (cf->material[0]) {
 			fputs(", material ", f);
-			put_text(f, cf->material);
+			markup_put_escaped(f, cf->material);
 		}
 	}
 	fputs("</p>\n", f);
 	if (cf->tool_error) {
 		fprintf(f, "<p class=\"toolerror\">could not be checked (exit status %d): ", cf->tool_error);
-		put_text(f, cf->error[0] ? cf->error : "unknown error");
+		markup_put_escaped(f, cf->error[0] ? cf->error : "unknown error");
 		fputs("</p>\n</section>\n", f);
 		return 0;
 	}
@@ -764,12 +744,12 @@ static void put_header(FILE *f, const struct check_run *run)
 	if (run->tool_errors > 0)
 		fprintf(f, ", %d not checked", run->tool_errors);
 	fputs("</p>\n<dl><dt>rules</dt><dd>", f);
-	put_text(f, run->rules_source[0] ? run->rules_source : "(none)");
+	markup_put_escaped(f, run->rules_source[0] ? run->rules_source : "(none)");
 	fputs("</dd><dt>colour config</dt><dd>", f);
-	put_text(f, run->color_config[0] ? run->color_config : "(none)");
+	markup_put_escaped(f, run->color_config[0] ? run->color_config : "(none)");
 	if (run->rig[0]) {
 		fputs("</dd><dt>light rig</dt><dd>", f);
-		put_text(f, run->rig);
+		markup_put_escaped(f, run->rig);
 	}
 	fputs("</dd></dl>\n</header>\n", f);
 }
@@ -792,9 +772,9 @@ static void put_summary(FILE *f, const struct check_run *run)
 		fputs("<tr><td>", f);
 		put_status_badge(f, cf);
 		fprintf(f, "</td><td><a href=\"#file-%d\">", i + 1);
-		put_text(f, cf->path);
+		markup_put_escaped(f, cf->path);
 		fputs("</a></td><td>", f);
-		put_text(f, cf->role);
+		markup_put_escaped(f, cf->role);
 		fprintf(f, "</td><td class=\"n\">%d</td><td class=\"n\">%d</td></tr>\n", ne, nw);
 	}
 	fputs("</tbody></table></section>\n", f);
@@ -814,7 +794,7 @@ static void put_cast(FILE *f, const struct check_run *run)
 		const struct cast_row *r = &run->cast[i];
 
 		fprintf(f, "<tr class=\"%s\"><td>", severity_name(r->severity));
-		put_text(f, r->asset);
+		markup_put_escaped(f, r->asset);
 		fprintf(f, "</td><td class=\"n\">%s</td><td class=\"n\">%s</td><td class=\"n\">%s</td>"
 			"<td class=\"n\">%s</td><td class=\"n\">%s</td><td class=\"n\">%s</td><td>",
 			num(a, sizeof(a), r->mean_albedo), num(b, sizeof(b), r->mean_ao),
@@ -823,7 +803,7 @@ static void put_cast(FILE *f, const struct check_run *run)
 		if (r->severity != SEV_OFF && r->verdict[0])
 			fprintf(f, "<span class=\"pill %s\">%s</span> ", severity_name(r->severity),
 				severity_name(r->severity));
-		put_text(f, r->verdict[0] ? r->verdict : "consistent with the cast");
+		markup_put_escaped(f, r->verdict[0] ? r->verdict : "consistent with the cast");
 		fputs("</td></tr>\n", f);
 	}
 	fputs("</tbody></table></section>\n", f);

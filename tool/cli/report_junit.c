@@ -8,8 +8,7 @@
 #include <string.h>
 #include "cli/reports.h"
 
-/* Text for an XML attribute or element: escaped, control characters dropped. */
-static void put_xml(FILE *f, const char *s)
+void markup_put_escaped(FILE *f, const char *s)
 {
 	for (; *s; s++) {
 		unsigned char c = (unsigned char)*s;
@@ -19,9 +18,11 @@ static void put_xml(FILE *f, const char *s)
 		case '<': fputs("&lt;", f); break;
 		case '>': fputs("&gt;", f); break;
 		case '"': fputs("&quot;", f); break;
-		case '\'': fputs("&apos;", f); break;
+		case '\'': fputs("&#39;", f); break;
 		default:
-			if (c >= 0x20 || c == '\t' || c == '\n')
+			if (c < 0x20 && c != '\t' && c != '\n')
+				fputs("&#xFFFD;", f);
+			else
 				fputc(c, f);
 		}
 	}
@@ -30,16 +31,16 @@ static void put_xml(FILE *f, const char *s)
 /* "path: severity: check: message [rule]", escaped: the text report's line. */
 static void put_finding_line(FILE *f, const struct check_file *cf, const struct finding *fd)
 {
-	put_xml(f, cf->path);
+	markup_put_escaped(f, cf->path);
 	fputs(": ", f);
-	put_xml(f, severity_name(fd->severity));
+	markup_put_escaped(f, severity_name(fd->severity));
 	fputs(": ", f);
-	put_xml(f, fd->check);
+	markup_put_escaped(f, fd->check);
 	fputs(": ", f);
-	put_xml(f, fd->message);
+	markup_put_escaped(f, fd->message);
 	if (fd->rule[0]) {
 		fputs(" [", f);
-		put_xml(f, fd->rule);
+		markup_put_escaped(f, fd->rule);
 		fputc(']', f);
 	}
 }
@@ -58,13 +59,13 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 	int k, warnings = 0;
 
 	fputs("    <testcase classname=\"lightable.check.", f);
-	put_xml(f, cf->role[0] ? cf->role : "file");
+	markup_put_escaped(f, cf->role[0] ? cf->role : "file");
 	fputs("\" name=\"", f);
-	put_xml(f, cf->path);
+	markup_put_escaped(f, cf->path);
 	fputs("\">\n", f);
 	if (cf->tool_error) {
 		fputs("      <error type=\"tool\" message=\"", f);
-		put_xml(f, cf->error);
+		markup_put_escaped(f, cf->error);
 		fputs("\"/>\n", f);
 	}
 	for (k = 0; k < cf->nfindings; k++) {
@@ -74,9 +75,9 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 		if (fd->severity != SEV_ERROR)
 			continue;
 		fputs("      <failure type=\"", f);
-		put_xml(f, fd->check);
+		markup_put_escaped(f, fd->check);
 		fputs("\" message=\"", f);
-		put_xml(f, fd->message);
+		markup_put_escaped(f, fd->message);
 		fputs("\">", f);
 		put_finding_line(f, cf, fd);
 		fputs("</failure>\n", f);
@@ -108,9 +109,9 @@ int report_junit_write(FILE *f, const struct check_run *run, struct error *err)
 	fprintf(f, "  <testsuite name=\"lightable check\" tests=\"%d\" failures=\"%d\" errors=\"%d\" skipped=\"0\">\n",
 		run->nfiles, failures, run->tool_errors);
 	fputs("    <properties>\n      <property name=\"rules\" value=\"", f);
-	put_xml(f, run->rules_source);
+	markup_put_escaped(f, run->rules_source);
 	fputs("\"/>\n      <property name=\"color_config\" value=\"", f);
-	put_xml(f, run->color_config);
+	markup_put_escaped(f, run->color_config);
 	fputs("\"/>\n    </properties>\n", f);
 	for (i = 0; i < run->nfiles; i++)
 		put_testcase(f, &run->files[i]);

@@ -21,4 +21,11 @@ int report_json_write(FILE *f, const struct check_run *run, struct error *err);
 /* One testsuite, a testcase per file, a failure per error finding. */
 int report_junit_write(FILE *f, const struct check_run *run, struct error *err);
 
+/*
+ * Text escaped for XML and HTML alike (element content or a quoted
+ * attribute); control characters other than tab and newline, which have
+ * no business in a name, show as U+FFFD.
+ */
+void markup_put_escaped(FILE *f, const char *s);
+
 #endif
