@@ -31,7 +31,7 @@ static void print_overview(FILE *f)
 	size_t i;
 
 	fputs("usage: lightable [--version] [-h] COMMAND [ARGS]\n\n"
-	      "lightable checks, bakes and previews game character texture assets.\n\n"
+	      "lightable checks and bakes game character texture assets.\n\n"
 	      "commands:\n", f);
 	for (i = 0; i < NCOMMANDS; i++)
 		fprintf(f, "  %-8s %s\n", commands[i]->name, commands[i]->summary);
