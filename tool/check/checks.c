@@ -183,17 +183,92 @@ static int decode_space(struct map_state *s, char *space, size_t size, struct er
 	return 0;
 }
 
+/*
+ * An 8-bit file holds 256 values per channel, so a separable conversion
+ * (each output channel a function of its own input channel only, as the
+ * sRGB and gamma curves are) is three 256-entry tables: OpenColorIO
+ * converts 512 probe pixels instead of every texel (for an sRGB map it
+ * spent most of the check's own time in powf).  Grey ramps give the
+ * tables; a ramp with its channels shifted against each other must read
+ * the same through them, else the conversion mixes channels (a matrix, a
+ * 3D LUT) and *done stays 0: every texel then goes through OpenColorIO.
+ * The probe values are OpenImageIO's own (k * (1/255), as image_read
+ * stores an 8-bit sample), so the tables give exactly what converting
+ * the texels would; a texel off that grid is converted alone.
+ */
+static int decode_8bit(struct map_state *s, const char *space, const char *linear, int *done,
+		       struct error *err)
+{
+	float grid[256], probe[2 * 256 * 3], lut[3][256];
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+	int c = s->img.channels, nc = c >= 3 ? 3 : 1, k, ch;
+
+	*done = 0;
+	if (s->info.file_type != PIXEL_U8)
+		return 0;
+	for (k = 0; k < 256; k++)
+		grid[k] = (float)k * (1.0f / 255.0f);
+	for (k = 0; k < 256; k++) {
+		float *g = probe + 3 * k, *m = probe + 3 * (256 + k);
+
+		g[0] = g[1] = g[2] = grid[k];
+		m[0] = grid[k];
+		m[1] = grid[(k + 85) & 255];
+		m[2] = grid[(k + 170) & 255];
+	}
+	if (color_convert(s->in->color, space, linear, probe, 512, 3, err))
+		return -1;
+	for (k = 0; k < 256; k++) {
+		const float *g = probe + 3 * k, *m = probe + 3 * (256 + k);
+
+		if (m[0] != g[0] || m[1] != probe[3 * ((k + 85) & 255) + 1] ||
+		    m[2] != probe[3 * ((k + 170) & 255) + 2])
+			return 0;
+		for (ch = 0; ch < 3; ch++)
+			lut[ch][k] = g[ch];
+		if (nc == 1)	/* grey, as color_convert does it: R = G = B, then the mean */
+			lut[0][k] = (g[0] + g[1] + g[2]) / 3.0f;
+	}
+	for (i = 0; i < n; i++) {
+		float *p = s->img.data + i * (size_t)c;
+		int idx[3];
+
+		for (ch = 0; ch < nc; ch++) {
+			float v = p[ch];
+
+			if (!(v >= 0.0f && v <= 1.0f))
+				break;
+			idx[ch] = (int)(v * 255.0f + 0.5f);
+			if (grid[idx[ch]] != v)
+				break;
+		}
+		if (ch < nc) {
+			if (color_convert(s->in->color, space, linear, p, 1, c, err))
+				return -1;
+			continue;
+		}
+		for (ch = 0; ch < nc; ch++)
+			p[ch] = lut[ch][idx[ch]];
+	}
+	*done = 1;
+	return 0;
+}
+
 static int decode(struct map_state *s, struct error *err)
 {
 	char space[64];
 	const char *linear = color_linear_space(s->in->color);
 	size_t n = (size_t)s->w * (size_t)s->h;
+	int done = 0;
 
 	if (decode_space(s, space, sizeof(space), err))
 		return -1;
 	snprintf(s->out->colorspace, sizeof(s->out->colorspace), "%s", space);
-	if (s->is_color && strcmp(space, linear) &&
-	    color_convert(s->in->color, space, linear, s->img.data, n, s->img.channels, err))
+	if (!s->is_color || !strcmp(space, linear))
+		return 0;
+	if (decode_8bit(s, space, linear, &done, err))
+		return -1;
+	if (!done && color_convert(s->in->color, space, linear, s->img.data, n, s->img.channels, err))
 		return -1;
 	return 0;
 }
