@@ -26,18 +26,20 @@ MESH_SHOWN=../shared/data/lee-perry-smith-head/obj/LeePerrySmith.obj
 RES=1024			# sweep, ratio and peer resolution
 DIST=10%			# max distance everywhere: Blender has no 'unlimited'
 SWEEP="4 8 16 32 64 128 256 512 1024"
+SWEEP_REPEAT_MAX=128		# bakes up to this many samples run 3 times, the fastest kept
 REF_SAMPLES=4096
 RATIO_SAMPLES=256
 PERF_SAMPLES=64
 RAW_POINTS=100000
 BL_SAMPLES="16 32 64 128"
+BL_REPEAT_MAX=32		# Blender bakes up to this many samples run twice, the fastest kept
 BL_CHECK_RES=256		# agreement check at high samples, where Blender is affordable
 BL_CHECK_SAMPLES=512
 MEM_RES=4096
 MEM_SAMPLES=16
 if [ "$BENCH_QUICK" = 1 ]; then
-	RES=128 SWEEP="4 16 64" REF_SAMPLES=512 RATIO_SAMPLES=64 PERF_SAMPLES=16 RAW_POINTS=10000
-	BL_SAMPLES="4 16" BL_CHECK_RES=64 BL_CHECK_SAMPLES=64 MEM_RES=512
+	RES=128 SWEEP="4 16 64" SWEEP_REPEAT_MAX=16 REF_SAMPLES=512 RATIO_SAMPLES=64 PERF_SAMPLES=16 RAW_POINTS=10000
+	BL_SAMPLES="4 16" BL_REPEAT_MAX=4 BL_CHECK_RES=64 BL_CHECK_SAMPLES=64 MEM_RES=512
 fi
 
 for f in "$LT" "$AO_ERROR" "$EMBREE_RAW"; do
@@ -75,7 +77,7 @@ reference() {
 	_key=$(bench_key "ao res=$_res samples=$REF_SAMPLES distance=$DIST seed=1 type=float" "$LT" "$MESH")
 	REF=$BENCH_CACHE/ao-ref-$_key.exr
 	if [ -f "$REF" ]; then
-		REF_STATE="reused from build/bench/cache (key $_key, baked in $(bench_wall "$BENCH_CACHE/ao-ref-$_key") s)"
+		REF_STATE="reused from build/bench/cache, key $_key; it took $(bench_wall "$BENCH_CACHE/ao-ref-$_key") s to bake"
 		return
 	fi
 	bench_log "baking the ${_res}x$_res reference ($REF_SAMPLES samples), cached afterwards"
@@ -83,7 +85,7 @@ reference() {
 	cp "$W/ref-$_res.time" "$BENCH_CACHE/ao-ref-$_key.time"
 	cp "$W/ref-$_res.err" "$BENCH_CACHE/ao-ref-$_key.err"
 	mv "$W/ref-$_res.exr" "$REF"
-	REF_STATE="baked by this run in $(bench_wall "$W/ref-$_res") s, now cached (key $_key)"
+	REF_STATE="baked by this run in $(bench_wall "$W/ref-$_res") s and cached under key $_key"
 }
 
 : >"$W/commands"
@@ -99,11 +101,23 @@ for s in $SWEEP; do
 	bake "sweep-$s" --res "$RES" --samples "$s" --distance "$DIST"
 	error "sweep-$s" "$W/sweep-$s.exr" "$REF_MAIN"
 	error "sweep-$s-centres" "$W/sweep-$s.exr" "$REF_MAIN" --centres-only
-	printf '%s %s %s %s %s %s %s %s %s\n' "$s" "$(bench_bake_seconds "$W/sweep-$s")" \
-		"$(bench_wall "$W/sweep-$s")" "$(bench_cpu "$W/sweep-$s")" "$(bench_bake_mrays "$W/sweep-$s")" \
+	rm -f "$W/sweep-$s.exr"
+	# Short bakes are repeated and the fastest kept: on a shared machine a
+	# few seconds of someone else's build would otherwise decide the figure.
+	best=sweep-$s
+	if [ "$s" -le "$SWEEP_REPEAT_MAX" ]; then
+		for k in 2 3; do
+			bake "sweep-$s-$k" --res "$RES" --samples "$s" --distance "$DIST"
+			rm -f "$W/sweep-$s-$k.exr"
+			if awk -v a="$(bench_wall "$W/sweep-$s-$k")" -v b="$(bench_wall "$W/$best")" 'BEGIN { exit !(a < b) }'; then
+				best=sweep-$s-$k
+			fi
+		done
+	fi
+	printf '%s %s %s %s %s %s %s %s %s\n' "$s" "$(bench_bake_seconds "$W/$best")" \
+		"$(bench_wall "$W/$best")" "$(bench_cpu "$W/$best")" "$(bench_bake_mrays "$W/$best")" \
 		"$(bench_field "$W/sweep-$s.error" rmse)" "$(bench_field "$W/sweep-$s.error" p99)" \
 		"$(bench_bake_noise "$W/sweep-$s")" "$(bench_field "$W/sweep-$s-centres.error" rmse)" >>"$W/sweep.tsv"
-	rm -f "$W/sweep-$s.exr"
 done
 bench_cmd "for s in $SWEEP; do build/lightable bake ao $MESH_SHOWN -o s\$s.exr --type float --res $RES --samples \$s --distance $DIST; build/bench/ao_error --mesh $MESH_SHOWN s\$s.exr ref.exr; done"
 covered=$(bench_field "$W/sweep-$(echo "$SWEEP" | cut -d' ' -f1).error" texels)
@@ -116,18 +130,26 @@ for d in "$DIST" 0; do
 	dl=$(load1)
 	bench_time "$W/raw-$tag" "$EMBREE_RAW" "$MESH" --distance "$d" --points "$RAW_POINTS" --threads 2
 	bl=$(load1)
-	bake "ratio-$tag" --res "$RES" --samples "$RATIO_SAMPLES" --distance "$d"
+	# Three bakes: the best wall-clock one (closest to an idle machine, as the
+	# raw figure's best run) and the median CPU-time one; the 1-sample bake's
+	# CPU time is their fixed cost (start-up, load, raster, gutter fill, write).
 	bake "ratio1-$tag" --res "$RES" --samples 1 --distance "$d"
-	printf '%s %s %s %s %s %s %s %s %s %s %s %s %s\n' "$d" \
-		"$(raw_mrays "$W/raw-$tag" occluded1M_filter)" "$(raw_mrays "$W/raw-$tag" occluded1M_bare)" \
-		"$(raw_mrays "$W/raw-$tag" occluded1_filter)" "$(raw_mrays "$W/raw-$tag" occluded1_bare)" \
-		"$(bench_bake_mrays "$W/ratio-$tag")" "$dl" "$bl" \
-		"$(awk '$1 == "occluded1M_filter" { print $7 }' "$W/raw-$tag.out")" \
-		"$(bench_bake_seconds "$W/ratio-$tag")" \
-		"$(awk '$1 == "occluded1M_filter" { print $9 }' "$W/raw-$tag.out")" \
-		"$(awk '$1 == "occluded1M_bare" { print $9 }' "$W/raw-$tag.out")" \
-		"$(bench_calc "$covered * ($RATIO_SAMPLES - 1) / ($(bench_cpu "$W/ratio-$tag") - $(bench_cpu "$W/ratio1-$tag")) * 1e-6")" >>"$W/ratio.tsv"
-	rm -f "$W/ratio-$tag.exr" "$W/ratio1-$tag.exr"
+	fixed_cpu=$(bench_cpu "$W/ratio1-$tag")
+	: >"$W/ratio-$tag.runs"
+	for k in 1 2 3; do
+		bake "ratio-$tag-$k" --res "$RES" --samples "$RATIO_SAMPLES" --distance "$d"
+		echo "$(bench_bake_mrays "$W/ratio-$tag-$k") $(bench_calc "$covered * ($RATIO_SAMPLES - 1) / ($(bench_cpu "$W/ratio-$tag-$k") - $fixed_cpu) * 1e-6")" >>"$W/ratio-$tag.runs"
+		rm -f "$W/ratio-$tag-$k.exr"
+	done
+	rm -f "$W/ratio1-$tag.exr"
+	raw() { awk -v q="$1" -v f="$2" '$1 == q { print $f }' "$W/raw-$tag.out"; }
+	# ratio.tsv: distance, raw best wall 1M filter / bare / single filter / single bare,
+	# bake best wall, loads, occluded fraction, raw per-CPU 1M filter / bare, bake median per-CPU
+	printf '%s %s %s %s %s %s %s %s %s %s %s %s\n' "$d" \
+		"$(raw occluded1M_filter 13)" "$(raw occluded1M_bare 13)" "$(raw occluded1_filter 13)" \
+		"$(raw occluded1_bare 13)" "$(sort -n "$W/ratio-$tag.runs" | tail -n 1 | cut -d' ' -f1)" \
+		"$dl" "$bl" "$(raw occluded1M_filter 7)" "$(raw occluded1M_filter 9)" "$(raw occluded1M_bare 9)" \
+		"$(cut -d' ' -f2 "$W/ratio-$tag.runs" | sort -n | sed -n 2p)" >>"$W/ratio.tsv"
 done
 bench_cmd "build/bench/embree_raw $MESH_SHOWN --distance $DIST --points $RAW_POINTS --threads 2    # and --distance 0"
 bench_cmd "build/lightable bake ao $MESH_SHOWN -o r.exr --type float --res $RES --samples $RATIO_SAMPLES --distance $DIST    # and --distance 0"
@@ -173,11 +195,21 @@ if [ "$have_blender" = 1 ]; then
 		# shellcheck disable=SC2086
 		bench_time "$W/bl-$s" $BL "$MESH" "$W/bl-$s.exr" "$RES" "$s" "$DIST" 0
 		error "bl-$s" "$W/bl-$s.exr" "$REF_MAIN" --centres-only
-		printf '%s %s %s %s %s %s %s\n' "$s" "$(bench_field "$W/bl-$s.out" blender_bake_seconds)" \
-			"$(bench_field "$W/bl-$s.out" cpu_seconds)" "$(bench_wall "$W/bl-$s")" \
+		rm -f "$W/bl-$s.exr"
+		best=bl-$s
+		if [ "$s" -le "$BL_REPEAT_MAX" ]; then	# as the sweep: short runs twice, the fastest kept
+			# shellcheck disable=SC2086
+			bench_time "$W/bl-$s-2" $BL "$MESH" "$W/bl-$s-2.exr" "$RES" "$s" "$DIST" 0
+			rm -f "$W/bl-$s-2.exr"
+			if awk -v a="$(bench_field "$W/bl-$s-2.out" blender_bake_seconds)" \
+				-v b="$(bench_field "$W/bl-$s.out" blender_bake_seconds)" 'BEGIN { exit !(a < b) }'; then
+				best=bl-$s-2
+			fi
+		fi
+		printf '%s %s %s %s %s %s %s\n' "$s" "$(bench_field "$W/$best.out" blender_bake_seconds)" \
+			"$(bench_field "$W/$best.out" cpu_seconds)" "$(bench_wall "$W/$best")" \
 			"$(bench_field "$W/bl-$s.error" rmse)" "$(bench_field "$W/bl-$s.error" p99)" \
 			"$(bench_field "$W/bl-$s.error" mean_diff)" >>"$W/blender.tsv"
-		rm -f "$W/bl-$s.exr"
 	done
 fi
 
@@ -234,8 +266,8 @@ small=$(bench_maxrss_kb "$W/mem-small")
 	echo "| headline | measured | target |"
 	echo "|---|---|---|"
 	awk -v s="$RATIO_SAMPLES" '$1 == s { printf "| %s samples at %s: time, error | %.1f s for the command (%.1f s tracing), RMSE %.4f, p99 %.4f | |\n", $1, "'"${RES}x$RES"'", $3, $2, $6, $7 }' "$W/sweep.tsv"
-	awk 'NR == 1 { printf "| bake / raw Embree rays/s, %s | %.2f wall clock, %.2f per CPU-s | >= 0.8 |\n", $1, $6 / $2, $13 / $11 }
-	     NR == 2 { printf "| bake / raw Embree rays/s, unlimited | %.2f wall clock, %.2f per CPU-s | >= 0.8 |\n", $6 / $2, $13 / $11 }' "$W/ratio.tsv"
+	awk 'NR == 1 { printf "| bake / raw Embree rays/s, %s | %.2f wall clock, %.2f per CPU-s | >= 0.8 |\n", $1, $6 / $2, $12 / $10 }
+	     NR == 2 { printf "| bake / raw Embree rays/s, unlimited | %.2f wall clock, %.2f per CPU-s | >= 0.8 |\n", $6 / $2, $12 / $10 }' "$W/ratio.tsv"
 	if [ "$have_blender" = 1 ]; then
 		awk 'NR == 1 || $10 < lo { lo = $10 } NR == 1 || $10 > hi { hi = $10 }
 		     NR == 1 || $12 < clo { clo = $12 } NR == 1 || $12 > chi { chi = $12 }
@@ -258,7 +290,8 @@ small=$(bench_maxrss_kb "$W/mem-small")
 	echo
 	echo "*bake s*: the trace, from the bake's summary line; *wall s*: the whole command (load,"
 	echo "raster, trace, gutter fill, write); *CPU s*: user + system time of the command;"
-	echo "*est. noise*: the bake's own per-texel standard-error estimate."
+	echo "*est. noise*: the bake's own per-texel standard-error estimate. Bakes of up to"
+	echo "$SWEEP_REPEAT_MAX samples ran 3 times and the fastest is shown (the maps are identical)."
 	echo
 	echo "| samples | bake s | wall s | CPU s | Mrays/s | Mrays per CPU-s | RMSE | p99 abs error | est. noise |"
 	echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
@@ -269,27 +302,28 @@ small=$(bench_maxrss_kb "$W/mem-small")
 	echo
 	echo "\`tests/bench/embree_raw.c\`: $RAW_POINTS area-weighted random surface points x 64"
 	echo "cosine rays, origins offset with the bake's \`ray_offset_origin()\`, generated before the"
-	echo "clock starts; 2 OpenMP threads; median of 5 runs. *filter*: the bake's own scene"
-	echo "(\`ray_scene_init\`, with the callback that skips the origin triangle); *bare*: the"
-	echo "same scene without the callback. *bake*: \`bake ao --res $RES --samples $RATIO_SAMPLES\`,"
-	echo "rays/s from its summary line (the trace phase, which includes generating the rays)."
-	echo "*load*: the 1-minute load average just before the raw run and before the bake."
-	echo "*per CPU-s*: rays per second of CPU time the process was given, which stays"
-	echo "meaningful when other processes share the cores (raw: the trace calls; bake: the"
-	echo "CPU time of the $RATIO_SAMPLES-sample bake minus that of the same bake at 1 sample, so"
-	echo "start-up, mesh load, raster, gutter fill and write cancel out)."
+	echo "clock starts; 2 OpenMP threads. *filter*: the bake's own scene (\`ray_scene_init\`,"
+	echo "with the callback that skips the origin triangle); *bare*: the same scene without the"
+	echo "callback. *bake*: \`bake ao --res $RES --samples $RATIO_SAMPLES\`, rays/s from its summary line"
+	echo "(the trace phase, which includes generating the rays). Wall clock: the best of 5 raw"
+	echo "runs and of 3 bakes, the closest each gets to an idle machine. *per CPU-s*: rays per"
+	echo "second of CPU time the process was given, which stays meaningful when other processes"
+	echo "share the cores (raw: median of 5, the trace calls only; bake: median of 3, CPU time"
+	echo "of the bake minus that of the same bake at 1 sample, so start-up, mesh load, raster,"
+	echo "gutter fill and write cancel out). *load*: the 1-minute load average before the raw"
+	echo "runs and before the bakes."
 	echo
-	echo "| distance | 1M stream, filter | 1M stream, bare | single, filter | single, bare | bake | bake / 1M filter | bake / 1M bare | per CPU-s: 1M filter | per CPU-s: bake | per CPU-s: bake / 1M filter | load |"
-	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
-	awk '{ printf "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | **%.2f** | %.2f | %.1f | %.1f | **%.2f** | %s, %s |\n",
-		($1 == "0" ? "unlimited" : $1), $2, $3, $4, $5, $6, $6 / $2, $6 / $3, $11, $13, $13 / $11, $7, $8 }' "$W/ratio.tsv"
+	echo "| distance | 1M stream, filter | 1M stream, bare | single, filter | single, bare | bake | bake / 1M filter | bake / 1M bare | per CPU-s: 1M filter | per CPU-s: 1M bare | per CPU-s: bake | per CPU-s: bake / 1M filter | load |"
+	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+	awk '{ printf "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | **%.2f** | %.2f | %.1f | %.1f | %.1f | **%.2f** | %s, %s |\n",
+		($1 == "0" ? "unlimited" : $1), $2, $3, $4, $5, $6, $6 / $2, $6 / $3, $10, $11, $12, $12 / $10, $7, $8 }' "$W/ratio.tsv"
 	echo
 	echo "All figures in Mrays/s. Target: bake / raw >= 0.8. The raw rays leave area-weighted"
 	echo "points along the geometric normal; the bake's leave texel centres around the"
 	echo "interpolated shading normal; occluded fraction of the raw rays:"
-	echo "$(awk '{ printf "%s%s %s", (NR > 1 ? "; " : ""), ($1 == "0" ? "unlimited" : $1), $9 }' "$W/ratio.tsv")."
-	echo "The filter callback costs $(awk 'NR == 1 { printf "%.0f%%", 100 * (1 - $11 / $12) }' "$W/ratio.tsv")"
-	echo "of the stream throughput per CPU-s at $DIST, $(awk 'NR == 2 { printf "%.0f%%", 100 * (1 - $11 / $12) }' "$W/ratio.tsv") unlimited."
+	echo "$(awk '{ printf "%s%s %.4f", (NR > 1 ? "; " : ""), ($1 == "0" ? "unlimited" : $1), $9 }' "$W/ratio.tsv")."
+	echo "The filter callback costs $(awk 'NR == 1 { printf "%.0f%%", 100 * (1 - $10 / $11) }' "$W/ratio.tsv")"
+	echo "of the stream throughput per CPU-s at $DIST, $(awk 'NR == 2 { printf "%.0f%%", 100 * (1 - $10 / $11) }' "$W/ratio.tsv") unlimited (negative: within the noise)."
 	if [ "$have_perf" = 1 ]; then
 		echo
 		echo "### Where the bake's time goes"
@@ -316,7 +350,7 @@ small=$(bench_maxrss_kb "$W/mem-small")
 		END { for (c in sum) printf "%s\t%.1f\n", c, sum[c] }' "$W/perf.tsv" | sort -t'	' -k2 -rn |
 			awk -F'\t' '{ printf "| %s | %.1f%% |\n", $1, $2 }'
 		echo
-		echo "Top symbols: $(head -n 6 "$W/perf.tsv" | awk -F'\t' '{ printf "%s%s (%s) %.1f%%", (NR > 1 ? "; " : ""), $3, $2, $1 }')."
+		echo "Top symbols outside Embree (whose library has no symbols): $(awk -F'\t' '$2 !~ /embree/ && $3 !~ /^0x/' "$W/perf.tsv" | head -n 6 | awk -F'\t' '{ printf "%s%s (%s) %.1f%%", (NR > 1 ? "; " : ""), $3, $2, $1 }')."
 	fi
 	if [ "$have_blender" = 1 ]; then
 		echo
@@ -329,7 +363,8 @@ small=$(bench_maxrss_kb "$W/mem-small")
 		echo "2 threads (\`-t 2\`), saved as float EXR. *Blender s* times the \`bpy.ops.object.bake\`"
 		echo "call only (not start-up, import or save), *Blender CPU s* is the process's CPU time"
 		echo "during that call; lightable's figures are its whole command (wall s and CPU s of the"
-		echo "sweep), which also starts up, loads the mesh and writes the file."
+		echo "sweep), which also starts up, loads the mesh and writes the file. Blender bakes of up"
+		echo "to $BL_REPEAT_MAX samples ran twice and the faster is shown."
 		echo
 		echo "Blender samples at texel centres inside triangles and fills the rest with its"
 		echo "margin; lightable also bakes the border texels that a triangle only touches (at the"
@@ -363,7 +398,8 @@ small=$(bench_maxrss_kb "$W/mem-small")
 			echo "rescaling. They do not converge to quite the same map: two Blender seeds differ by"
 			echo "$(awk '{ printf "%.4f", $4 }' "$W/blcheck-seeds.error") RMSE, so Blender's own noise at $BL_CHECK_SAMPLES samples is about $bl_noise, and the"
 			echo "rest, about $bl_sys RMSE at ${BL_CHECK_RES}x$BL_CHECK_RES, is systematic. It is local"
-			echo "(the mean agrees) and follows the triangles and sharp creases; the likely causes, from"
+			echo "(the mean agrees) and, in the difference image (\`ao_error --diff\`), follows triangle"
+		echo "edges and sharp creases; the likely causes, from"
 			echo "Cycles' source (kernel/integrator/init_from_bake.h, shade_surface.h): Blender jitters its samples over the texel footprint (mirrored at"
 			echo "triangle edges) where lightable samples the texel centre, and Cycles counts cosine"
 			echo "rays below the geometric plane as occluded where lightable traces them through"

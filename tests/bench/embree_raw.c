@@ -11,7 +11,9 @@
  * Each query runs on two scenes: the bake's own (ray_scene_init: filter
  * callback skipping the origin triangle) and a bare one built the same way
  * without the filter, so the filter's cost shows.  Each figure is the
- * median of --repeat runs.  Output: one 'key value...' line per figure.
+ * median of --repeat runs, in wall-clock and in process CPU time (robust
+ * on a shared machine), plus the best wall-clock run (closest to an idle
+ * machine).  Output: one 'key value...' line per query.
  */
 #include <math.h>
 #include <omp.h>
@@ -229,8 +231,9 @@ static void measure(const char *name, RTCScene scene, enum query q, const struct
 	qsort(cpus, (size_t)o->repeat, sizeof(double), cmp_double);
 	median = secs[o->repeat / 2];
 	cpu_median = cpus[o->repeat / 2];
-	printf("%s mrays_per_s %.3f seconds %.4f occluded %.6f mrays_per_cpu_s %.3f cpu_seconds %.4f\n",
-	       name, nrays / median * 1e-6, median, occ, nrays / cpu_median * 1e-6, cpu_median);
+	printf("%s mrays_per_s %.3f seconds %.4f occluded %.6f mrays_per_cpu_s %.3f cpu_seconds %.4f "
+	       "best_mrays_per_s %.3f\n", name, nrays / median * 1e-6, median, occ,
+	       nrays / cpu_median * 1e-6, cpu_median, nrays / secs[0] * 1e-6);
 	fflush(stdout);
 }
 
