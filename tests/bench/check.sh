@@ -63,6 +63,9 @@ command -v perf >/dev/null 2>&1 && perf stat -o /dev/null true >/dev/null 2>&1 &
 
 mkdir -p "$W/maps" "$W/t"
 : >"$W/commands"
+sec_started=$(date -u '+%Y-%m-%d %H:%M:%S UTC')
+sec_t0=$(date +%s)
+sec_load0=$(cut -d' ' -f1-3 /proc/loadavg)
 
 # chk_time PREFIX CMD...: bench_time for lightable check, whose status 1
 # (error findings) is a result, not a failure; PREFIX.status keeps it.
@@ -315,6 +318,9 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo "| check / decode, per map (wall clock; $(wc -l <"$W/permap.tsv") maps: 2 sources x PNG, JPEG x $(echo "$SIZES" | wc -w) sizes) | $(echo "$best" | awk '{ printf "%.2fx", $9 }') to $(echo "$worst" | awk '{ printf "%.2fx (%s %s %s)", $9, $1, $3, ($2 == "jpg" ? "JPEG" : "PNG") }'); $over over the target | <= 1.5x |"
 	echo "| pre-commit, $staged_n ${pk} maps: \`check --staged\` | $(awk -v s="$pre_wall" 'BEGIN { printf "%.2f s", s }') (median of $PRE_REPEAT) | <= 3 s on 2 cores |"
 	echo "| peak memory, ${MEM_SIZE}x$MEM_SIZE RGBA map | $(mib "$mem_kb") MiB | <= 1536 MiB |"
+	echo
+	echo "This section: started $sec_started, $(($(date +%s) - sec_t0)) s; \`$("$LT" --version | head -n 1)\` of commit"
+	echo "$(git -C "$BENCH_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown); load average $sec_load0 at its start, $(cut -d' ' -f1-3 /proc/loadavg) at its end."
 	echo
 	echo "Maps: WaterBottle's base colour (\`$BOTTLE_SHOWN\`, 2048, a diffuse map:"
 	echo "hygiene, histogram and darkness run) and the Lee Perry-Smith Map-COL (\`$HEAD_SHOWN\`,"
