@@ -107,18 +107,7 @@ static int make_rays(const struct ray_scene *rs, const struct raw_options *o, fl
 			sample_cosine_hemisphere(u0, u1, &x, &y, &z);
 			d = v3_add(v3_add(v3_scale(tb, x), v3_scale(bb, y)), v3_scale(n, z));
 			org = ray_offset_origin(p, n, magnitude);
-			r->org_x = org.x;
-			r->org_y = org.y;
-			r->org_z = org.z;
-			r->tnear = 0.0f;
-			r->dir_x = d.x;
-			r->dir_y = d.y;
-			r->dir_z = d.z;
-			r->time = 0.0f;
-			r->tfar = max_t;
-			r->mask = 0xFFFFFFFFU;
-			r->id = (unsigned)tri;
-			r->flags = 0;
+			ray_set(r, org, d, max_t, (unsigned)tri);
 		}
 	}
 	free(cdf);

@@ -277,22 +277,6 @@ static int init_scene(struct ray_scene *rs, const struct mesh *m, int ignore_bac
 	return 0;
 }
 
-static void set_ray(struct RTCRay *r, struct vec3 o, struct vec3 d, float tfar, uint32_t id)
-{
-	r->org_x = o.x;
-	r->org_y = o.y;
-	r->org_z = o.z;
-	r->tnear = 0.0f;
-	r->dir_x = d.x;
-	r->dir_y = d.y;
-	r->dir_z = d.z;
-	r->time = 0.0f;
-	r->tfar = tfar;
-	r->mask = 0xFFFFFFFFU;
-	r->id = id;
-	r->flags = 0;
-}
-
 /* Direction k of a point: cosine-weighted, plus grazing ones (elevation 1e-3 rad). */
 static struct vec3 hemisphere_dir(int k, uint32_t seed, struct vec3 n, struct vec3 t, struct vec3 b)
 {
@@ -353,8 +337,8 @@ static void hemisphere_rays_miss_their_surface(void)
 					o = ray_offset_origin(p, n, mag);
 					for (k = 0; k < RAY_STREAM; k++) {
 						struct vec3 d = hemisphere_dir(k, hash_combine((uint32_t)j, (uint32_t)t), n, tt, bb);
-						set_ray(&rays[k], o, d, INFINITY, (uint32_t)t);
-						set_ray(&bare[k], o, d, INFINITY, RAY_NO_ORIGIN);
+						ray_set(&rays[k], o, d, INFINITY, (uint32_t)t);
+						ray_set(&bare[k], o, d, INFINITY, RAY_NO_ORIGIN);
 					}
 					ray_occluded_stream(&rs, rays, RAY_STREAM);
 					ray_occluded_stream(&rs, bare, RAY_STREAM);
@@ -428,8 +412,8 @@ static void walls_do_occlude(void)
 				/* from the offset origin the ceiling is nearer by the offset */
 				ho = h - plane_distance(&m, 0, o);
 				dist[k] = ho;
-				set_ray(&up[k], o, n, INFINITY, (uint32_t)t);
-				set_ray(&shy[k], o, n, (float)(0.999 * ho), (uint32_t)t);
+				ray_set(&up[k], o, n, INFINITY, (uint32_t)t);
+				ray_set(&shy[k], o, n, (float)(0.999 * ho), (uint32_t)t);
 				hit[k].ray = up[k];
 				hit[k].hit.geomID = RTC_INVALID_GEOMETRY_ID;
 				hit[k].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -492,15 +476,15 @@ static void filter_skips_origin_and_backfaces(void)
 		/* from above the ceiling, down through triangle 2 (its back) towards the floor */
 		point_on(&m, 2, 0.3, 0.2, p);
 		o = ray_offset_origin(p, n, tri_magnitude(&m, 2));
-		set_ray(&r[0], o, down, INFINITY, 2);			/* own triangle skipped; floor's front face hit */
-		set_ray(&r[1], o, down, 0.25f, 2);			/* own skipped, floor out of reach: open */
-		set_ray(&r[2], o, down, 0.25f, RAY_NO_ORIGIN);		/* starts just above the ceiling: hits its back */
+		ray_set(&r[0], o, down, INFINITY, 2);			/* own triangle skipped; floor's front face hit */
+		ray_set(&r[1], o, down, 0.25f, 2);			/* own skipped, floor out of reach: open */
+		ray_set(&r[2], o, down, 0.25f, RAY_NO_ORIGIN);		/* starts just above the ceiling: hits its back */
 		/* from below the floor, up: floor's back face, then the ceiling's front */
 		point_on(&m, 0, 0.3, 0.2, p);
 		o = ray_offset_origin(p, down, tri_magnitude(&m, 0));
-		set_ray(&r[3], o, n, 0.25f, RAY_NO_ORIGIN);		/* floor's back face only */
-		set_ray(&r[4], o, n, INFINITY, 0);			/* own skipped, ceiling's front face */
-		set_ray(&r[5], o, n, 0.25f, 1);				/* triangle 1 skipped, 0 is hit (back) */
+		ray_set(&r[3], o, n, 0.25f, RAY_NO_ORIGIN);		/* floor's back face only */
+		ray_set(&r[4], o, n, INFINITY, 0);			/* own skipped, ceiling's front face */
+		ray_set(&r[5], o, n, 0.25f, 1);				/* triangle 1 skipped, 0 is hit (back) */
 		ray_occluded_stream(&rs, r, 6);
 		CHECK(r[0].tfar < 0.0f);
 		CHECK(r[1].tfar >= 0.0f);
