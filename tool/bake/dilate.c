@@ -5,6 +5,20 @@
 
 enum { EMPTY = 0, FILLED = 1, QUEUED = 2 };
 
+/* The in-image 8-neighbours of texel i; returns how many. */
+static int neighbours(size_t i, int w, int h, size_t out[8])
+{
+	int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), dx, dy, n = 0;
+
+	for (dy = -1; dy <= 1; dy++)
+		for (dx = -1; dx <= 1; dx++) {
+			int xx = x + dx, yy = y + dy;
+			if ((dx || dy) && xx >= 0 && yy >= 0 && xx < w && yy < h)
+				out[n++] = (size_t)yy * w + xx;
+		}
+	return n;
+}
+
 int dilate(float *data, int w, int h, int channels, uint8_t *filled, int margin,
 	   struct error *err)
 {
@@ -24,16 +38,13 @@ int dilate(float *data, int w, int h, int channels, uint8_t *filled, int margin,
 	}
 	/* First ring: empty texels touching a filled one. */
 	for (i = 0; i < n; i++) {
-		int x = (int)(i % (size_t)w), y = (int)(i / (size_t)w), dx, dy, hit = 0;
+		size_t nb[8];
+		int k, nn, hit = 0;
 		if (filled[i] != EMPTY)
 			continue;
-		for (dy = -1; dy <= 1 && !hit; dy++)
-			for (dx = -1; dx <= 1 && !hit; dx++) {
-				int xx = x + dx, yy = y + dy;
-				if (xx >= 0 && yy >= 0 && xx < w && yy < h &&
-				    filled[(size_t)yy * w + xx] == FILLED)
-					hit = 1;
-			}
+		nn = neighbours(i, w, h, nb);
+		for (k = 0; k < nn && !hit; k++)
+			hit = filled[nb[k]] == FILLED;
 		if (hit) {
 			cur[ncur++] = (uint32_t)i;
 			filled[i] = QUEUED;
@@ -42,22 +53,17 @@ int dilate(float *data, int w, int h, int channels, uint8_t *filled, int margin,
 	for (ring = 1; ncur && (margin < 0 || ring <= margin); ring++) {
 		/* Values from earlier rings only: QUEUED texels are not read. */
 		for (i = 0; i < ncur; i++) {
-			int x = (int)(cur[i] % (uint32_t)w), y = (int)(cur[i] / (uint32_t)w), dx, dy, count = 0;
+			size_t nb[8];
+			int k, nn = neighbours(cur[i], w, h, nb), count = 0;
 			float *dst = data + (size_t)cur[i] * channels;
 			memset(acc, 0, (size_t)channels * sizeof(float));
-			for (dy = -1; dy <= 1; dy++)
-				for (dx = -1; dx <= 1; dx++) {
-					int xx = x + dx, yy = y + dy;
-					size_t j;
-					if (xx < 0 || yy < 0 || xx >= w || yy >= h)
-						continue;
-					j = (size_t)yy * w + xx;
-					if (filled[j] != FILLED)
-						continue;
-					for (c = 0; c < channels; c++)
-						acc[c] += data[j * channels + c];
-					count++;
-				}
+			for (k = 0; k < nn; k++) {
+				if (filled[nb[k]] != FILLED)
+					continue;
+				for (c = 0; c < channels; c++)
+					acc[c] += data[nb[k] * channels + c];
+				count++;
+			}
 			for (c = 0; c < channels; c++)
 				dst[c] = acc[c] / (float)count;
 		}
@@ -66,18 +72,12 @@ int dilate(float *data, int w, int h, int channels, uint8_t *filled, int margin,
 			filled[cur[i]] = FILLED;
 		nnext = 0;
 		for (i = 0; i < ncur; i++) {
-			int x = (int)(cur[i] % (uint32_t)w), y = (int)(cur[i] / (uint32_t)w), dx, dy;
-			for (dy = -1; dy <= 1; dy++)
-				for (dx = -1; dx <= 1; dx++) {
-					int xx = x + dx, yy = y + dy;
-					size_t j;
-					if (xx < 0 || yy < 0 || xx >= w || yy >= h)
-						continue;
-					j = (size_t)yy * w + xx;
-					if (filled[j] == EMPTY) {
-						filled[j] = QUEUED;
-						next[nnext++] = (uint32_t)j;
-					}
+			size_t nb[8];
+			int k, nn = neighbours(cur[i], w, h, nb);
+			for (k = 0; k < nn; k++)
+				if (filled[nb[k]] == EMPTY) {
+					filled[nb[k]] = QUEUED;
+					next[nnext++] = (uint32_t)nb[k];
 				}
 		}
 		{
