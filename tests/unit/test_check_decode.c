@@ -16,6 +16,7 @@
 #include "io/image_io.h"
 #include "io/rules.h"
 #include "scratch.h"
+#include "check_fixture.h"
 #include "test.h"
 
 static struct color_config *cfg;
@@ -53,36 +54,10 @@ static const char *write_u8(const char *name, const struct image *img)
 static int run_check(const struct color_config *c, const char *path, const char *space,
 		     struct check_file *out, struct error *err)
 {
-	struct rules r;
-	struct rule_values v;
-	struct check_input in;
-	char text[1024], map_role[RULE_ROLE_MAX] = "", mat_role[RULE_ROLE_MAX] = "";
-	int rc;
+	char text[1024];
 
-	memset(out, 0, sizeof(*out));
 	snprintf(text, sizeof(text), "%scolorspace = %s\n", rules_head, space);
-	if (rules_load(scratch_file("t.rules", text), &r, err))
-		return -1;
-	rules_assign_roles(&r, path, map_role, mat_role);
-	rules_resolve(&r, path, map_role, mat_role, &v);
-	memset(&in, 0, sizeof(in));
-	in.path = in.display = path;
-	in.map_role = map_role;
-	in.material_role = mat_role;
-	in.rules = &v;
-	in.color = c;
-	in.channel = -1;
-	in.threads = 1;
-	rc = check_map(&in, out, err);
-	rules_release(&r);
-	return rc;
-}
-
-static void release_file(struct check_file *f)
-{
-	free(f->findings);
-	image_release(&f->thumbnail);
-	image_release(&f->heatmap);
+	return check_with_rules(c, path, text, out, err);
 }
 
 /*

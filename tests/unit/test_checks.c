@@ -14,6 +14,7 @@
 #include "io/image_io.h"
 #include "io/rules.h"
 #include "scratch.h"
+#include "check_fixture.h"
 #include "test.h"
 
 static struct color_config *cfg;
@@ -39,35 +40,7 @@ static const char *write_image(const char *name, const struct image *img, enum p
 static int run_check(const char *path, const char *rules_text, struct check_file *out,
 		     struct error *err)
 {
-	struct rules r;
-	struct rule_values v;
-	struct check_input in;
-	char map_role[RULE_ROLE_MAX] = "", mat_role[RULE_ROLE_MAX] = "";
-	int rc;
-
-	memset(out, 0, sizeof(*out));
-	if (rules_load(scratch_file("t.rules", rules_text), &r, err))
-		return -1;
-	rules_assign_roles(&r, path, map_role, mat_role);
-	rules_resolve(&r, path, map_role, mat_role, &v);
-	memset(&in, 0, sizeof(in));
-	in.path = in.display = path;
-	in.map_role = map_role;
-	in.material_role = mat_role;
-	in.rules = &v;
-	in.color = cfg;
-	in.channel = -1;
-	in.threads = 1;
-	rc = check_map(&in, out, err);
-	rules_release(&r);
-	return rc;
-}
-
-static void release_file(struct check_file *f)
-{
-	free(f->findings);
-	image_release(&f->thumbnail);
-	image_release(&f->heatmap);
+	return check_with_rules(cfg, path, rules_text, out, err);
 }
 
 static const struct finding *find(const struct check_file *f, const char *check)
