@@ -49,6 +49,11 @@ PEER_SWEEP="4 8 16 32 64 128 256"	# lightable, seeds 0 and 1, for the equal-nois
 HON_REF_SAMPLES=2048		# the honesty references (two seeds; their difference is their noise)
 HON_RUNS="16 64 256 e0.02 e0.01"	# fixed budgets, and --error E with a budget of HON_BUDGET
 HON_BUDGET=1024
+# BENCH_BAKE_PEERS="head bottle ...": a partial run for a loaded machine,
+# only the speed at equal noise against Blender and the fixed costs (4b),
+# on those meshes (the head at RES, the others at MESH_RES); its fragment
+# says it is partial and which meshes it left out.
+PEERS_ONLY=${BENCH_BAKE_PEERS:-}
 if [ "$BENCH_QUICK" = 1 ]; then
 	RES=128 SWEEP="4 16 64" SWEEP_REPEAT_MAX=16 REF_SAMPLES=512 RATIO_SAMPLES=64 PERF_SAMPLES=16 RAW_POINTS=10000
 	BL_SAMPLES="4 16" BL_CHECK_RES=64 BL_CHECK_SAMPLES=64 MEM_RES=512
@@ -61,6 +66,13 @@ done
 [ -f "$MESH" ] || bench_die "no mesh '$MESH' (set LIGHTABLE_TEST_DATA)"
 have_blender=0
 command -v blender >/dev/null 2>&1 && have_blender=1
+BL="blender -b --factory-startup -t 2 --python $BENCH_ROOT/tests/bench/blender_ao.py --"
+if [ -n "$PEERS_ONLY" ]; then
+	[ "$have_blender" = 1 ] || bench_die "BENCH_BAKE_PEERS needs blender"
+	for k in $PEERS_ONLY; do
+		echo " $MESHES " | tr '\t\n' '  ' | grep -q " $k:" || bench_die "BENCH_BAKE_PEERS: no mesh '$k' (one of: $(for e in $MESHES; do printf '%s ' "${e%%:*}"; done))"
+	done
+fi
 have_perf=0
 command -v perf >/dev/null 2>&1 && perf stat -o /dev/null true >/dev/null 2>&1 && have_perf=1
 
@@ -111,6 +123,7 @@ reference() {
 }
 
 : >"$W/commands"
+if [ -z "$PEERS_ONLY" ]; then
 reference "$RES"
 REF_MAIN=$REF
 REF_MAIN_STATE=$REF_STATE
@@ -192,7 +205,6 @@ fi
 
 # -- 4. Blender Cycles --------------------------------------------------------
 if [ "$have_blender" = 1 ]; then
-	BL="blender -b --factory-startup -t 2 --python $BENCH_ROOT/tests/bench/blender_ao.py --"
 	bench_log "Blender agreement check at ${BL_CHECK_RES}x$BL_CHECK_RES, $BL_CHECK_SAMPLES samples"
 	reference "$BL_CHECK_RES"
 	REF_CHECK=$REF
@@ -213,6 +225,58 @@ if [ "$have_blender" = 1 ]; then
 	bench_cmd "build/bench/ao_error --mesh $MESH_SHOWN --centres-only bl.exr ref.exr    # and --flip-y; and seed 1 against seed 0"
 
 fi
+fi	# not PEERS_ONLY
+
+# at E FILE ECOL COSTCOL: the cost (column COSTCOL) at error E along a sweep
+# whose column 1 is the sample count and ECOL the error (falling as samples
+# grow), by log-log interpolation.  Prints 'cost samples flag'.
+at() {
+	awk -v e="$1" -v ec="$3" -v col="$4" '{ n++; s[n] = $1; t[n] = $col; r[n] = $ec }
+	END {
+		if (n < 2) { print "nan nan none"; exit }
+		flag = "interpolated";
+		for (i = 1; i < n; i++) if (r[i] >= e && e >= r[i + 1]) break;
+		if (i == n) { flag = "extrapolated"; i = (e > r[1]) ? 1 : n - 1 }
+		f = (log(e) - log(r[i])) / (log(r[i + 1]) - log(r[i]));
+		printf "%.3f %.0f %s\n", exp(log(t[i]) + f * (log(t[i + 1]) - log(t[i]))),
+			exp(log(s[i]) + f * (log(s[i + 1]) - log(s[i]))), flag;
+	}' "$2"
+}
+
+# peer-KEY-RES-eq.tsv: Blender N, Blender s, Blender CPU s, noise, lightable samples
+# at that noise, flag, lightable wall s, its fixed s, wall ratio, lightable CPU s, CPU ratio
+peer_eq() {
+	pe_p=peer-$1-$2
+	: >"$W/$pe_p-eq.tsv"
+	while read -r bn bs bc bnoise; do
+		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 2)
+		lw=$1 ls=$2 lf=$3
+		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 3)
+		lc=$1
+		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 5)
+		echo "$bn $bs $bc $bnoise $ls $lf $lw $1 $(bench_calc "$bs / $lw") $lc $(bench_calc "$bc / $lc")" >>"$W/$pe_p-eq.tsv"
+	done <"$W/$pe_p-bl.tsv"
+}
+# peer_table KEY RES TITLE: the equal-noise table of one mesh
+peer_table() {
+	pt_p=peer-$1-$2
+	echo "**$3** (${2}x$2):"
+	echo
+	echo "| Blender samples | Blender s | Blender CPU s | noise | lightable samples at that noise | lightable s | of which fixed s | Blender / lightable, wall | lightable CPU s | Blender / lightable, CPU |"
+	echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+	awk '{ printf "| %s | %.2f | %.2f | %.4f | %s%s | %.2f | %.2f | **%.1fx** | %.2f | **%.1fx** |\n", $1, $2, $3, $4,
+		$5, ($6 == "extrapolated" ? " (extrapolated)" : ""), $7, $8, $9, $10, $11 }' "$W/$pt_p-eq.tsv"
+	echo
+}
+# fixed_header, fixed_row KEY MESH PREFIX RES: the fixed-costs table
+fixed_header() {
+	echo "| mesh | size | triangles | whole command | start-up | mesh load | raster | scene | trace | gutters | overlaps | write |"
+	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+}
+fixed_row() {
+	f=$3
+	echo "| $1 | $4 | $(grep -c '^f ' "$2") | $(bench_wall "$f") | $(bench_bake_phase "$f" start-up) | $(bench_bake_phase "$f" 'mesh load') | $(bench_bake_phase "$f" raster) | $(bench_bake_phase "$f" scene) | $(bench_bake_phase "$f" trace) | $(bench_bake_phase "$f" gutters) | $(bench_bake_phase "$f" overlaps) | $(bench_bake_phase "$f" write) |"
+}
 
 # -- 4b. speed at equal noise, every mesh, side by side with Blender -----------
 # Each tool's noise is its own: the RMSE between two bakes with seeds 0 and 1,
@@ -275,18 +339,82 @@ peer_mesh() {
 	done
 }
 
-peer_mesh head "$MESH" "$RES" "$(echo "$SWEEP" | awk '{ for (i = 1; i <= NF; i++) if ($i <= 256) printf "%s ", $i }')"
+HEAD_SWEEP=$(echo "$SWEEP" | awk '{ for (i = 1; i <= NF; i++) if ($i <= 256) printf "%s ", $i }')
+# mesh_title KEY: the tables' name of a mesh
+mesh_title() {
+	case $1 in
+	head) echo "Lee Perry-Smith head" ;;
+	bottle) echo "WaterBottle" ;;
+	cloth) echo "SheenCloth" ;;
+	sergei) echo "Sergei (OpenArena), all three materials" ;;
+	*) echo "$1" ;;
+	esac
+}
+bench_cmd "# every mesh M (and the head at $RES), each sample count S, seeds 0 and 1; noise = RMSE(seed 0, seed 1) / sqrt(2):"
+bench_cmd "build/lightable bake ao M -o sS-SEED.exr --type float --res $MESH_RES --samples S --distance $DIST --falloff none --seed SEED -v; build/bench/ao_error --mesh M --centres-only sS-0.exr sS-1.exr"
+bench_cmd "blender -b --factory-startup -t 2 --python tests/bench/blender_ao.py -- M blS-SEED.exr $MESH_RES S $DIST SEED; build/bench/ao_error --mesh M --centres-only blS-0.exr blS-1.exr    # S in $BL_SAMPLES"
+bench_cmd "build/lightable bake ao M -o one.exr --res $MESH_RES --samples 1 --distance $DIST --falloff none -v    # the fixed costs, best of 3"
+
+if [ -n "$PEERS_ONLY" ]; then
+	left="" peers_load0=$(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g')
+	for entry in $MESHES; do
+		key=${entry%%:*}
+		m=$LIGHTABLE_TEST_DATA/${entry#*:}
+		case " $PEERS_ONLY " in *" $key "*) ;; *) left="$left $key"; continue ;; esac
+		[ -f "$m" ] || bench_die "no mesh '$m' (set LIGHTABLE_TEST_DATA)"
+		if [ "$key" = head ]; then
+			peer_mesh head "$m" "$RES" "$HEAD_SWEEP"
+			peer_eq head "$RES"
+		else
+			peer_mesh "$key" "$m" "$MESH_RES" "$PEER_SWEEP"
+			peer_eq "$key" "$MESH_RES"
+		fi
+	done
+	{
+		echo "## bake ao: speed at equal noise against Blender (partial run)"
+		echo
+		echo "A partial run of the bake section (\`BENCH_BAKE_PEERS=\"$PEERS_ONLY\" make bench\`"
+		echo "with the section \`bake\` alone), for a machine other agents share: only the"
+		echo "speed at equal noise against Blender and the fixed costs, on$(for k in $PEERS_ONLY; do
+			[ "$k" = head ] && printf ' the head at %sx%s,' "$RES" "$RES" || printf ' %s at %sx%s,' "$k" "$MESH_RES" "$MESH_RES"; done | sed 's/,$//');"
+		echo "left out:${left:- nothing} (and the head at ${MESH_RES}x$MESH_RES). Load average (1, 5, 15 min): $peers_load0 at the start, $(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g') at the end."
+		echo "Side by side in one run, the same mesh, size, distance ($DIST, no falloff) and"
+		echo "threads (2); $(blender --version 2>/dev/null | head -n 1) (\`tests/bench/blender_ao.py\`) timed on its"
+		echo "\`bpy.ops.object.bake\` call only, lightable on its whole command. Each tool's *noise*"
+		echo "is its own: the RMSE between its bakes with seeds 0 and 1 over the texels whose"
+		echo "centre lies inside a triangle, divided by sqrt(2). lightable's cost at Blender's"
+		echo "noise is interpolated on the log-log curve of its own sweep; *fixed s*: its time"
+		echo "outside the trace at that point of the curve."
+		echo
+		for k in $PEERS_ONLY; do
+			if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
+			peer_table "$k" "$r" "$(mesh_title "$k")"
+		done
+		echo "Targets: >= 10x on the head at ${RES}x$RES, >= 5x at ${MESH_RES}x$MESH_RES on every mesh."
+		echo "When the load average exceeds the core count (2) the two tools may have had"
+		echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
+		echo
+		echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
+		echo
+		fixed_header
+		for k in $PEERS_ONLY; do
+			if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
+			for entry in $MESHES; do [ "${entry%%:*}" = "$k" ] && fixed_row "$k" "$LIGHTABLE_TEST_DATA/${entry#*:}" "$W/peer-$k-$r-fixed" "$r"; done
+		done
+		echo
+		echo '```'
+		cat "$W/commands"
+		echo '```'
+	} >"$FRAG"
+	exit 0
+fi
+peer_mesh head "$MESH" "$RES" "$HEAD_SWEEP"
 for entry in $MESHES; do
 	key=${entry%%:*}
 	m=$LIGHTABLE_TEST_DATA/${entry#*:}
 	[ -f "$m" ] || bench_die "no mesh '$m' (set LIGHTABLE_TEST_DATA)"
 	peer_mesh "$key" "$m" "$MESH_RES" "$PEER_SWEEP"
 done
-bench_cmd "# every mesh M (and the head at $RES), each sample count S, seeds 0 and 1; noise = RMSE(seed 0, seed 1) / sqrt(2):"
-bench_cmd "build/lightable bake ao M -o sS-SEED.exr --type float --res $MESH_RES --samples S --distance $DIST --falloff none --seed SEED -v; build/bench/ao_error --mesh M --centres-only sS-0.exr sS-1.exr"
-bench_cmd "blender -b --factory-startup -t 2 --python tests/bench/blender_ao.py -- M blS-SEED.exr $MESH_RES S $DIST SEED; build/bench/ao_error --mesh M --centres-only blS-0.exr blS-1.exr    # S in $BL_SAMPLES"
-bench_cmd "build/lightable bake ao M -o one.exr --res $MESH_RES --samples 1 --distance $DIST --falloff none -v    # the fixed costs, best of 3"
-
 # -- 4c. the per-texel error estimate, and adaptive sampling --------------------
 for entry in $MESHES; do
 	key=${entry%%:*}
@@ -317,36 +445,6 @@ rm -f "$W/mem-big.exr" "$W/mem-small.exr"
 bench_cmd "/usr/bin/time -v build/lightable bake ao $MESH_SHOWN -o m.exr --res $MEM_RES --samples $MEM_SAMPLES    # and --res 16: the mesh alone"
 
 # == the fragment =============================================================
-# at E FILE ECOL COSTCOL: the cost (column COSTCOL) at error E along a sweep
-# whose column 1 is the sample count and ECOL the error (falling as samples
-# grow), by log-log interpolation.  Prints 'cost samples flag'.
-at() {
-	awk -v e="$1" -v ec="$3" -v col="$4" '{ n++; s[n] = $1; t[n] = $col; r[n] = $ec }
-	END {
-		if (n < 2) { print "nan nan none"; exit }
-		flag = "interpolated";
-		for (i = 1; i < n; i++) if (r[i] >= e && e >= r[i + 1]) break;
-		if (i == n) { flag = "extrapolated"; i = (e > r[1]) ? 1 : n - 1 }
-		f = (log(e) - log(r[i])) / (log(r[i + 1]) - log(r[i]));
-		printf "%.3f %.0f %s\n", exp(log(t[i]) + f * (log(t[i + 1]) - log(t[i]))),
-			exp(log(s[i]) + f * (log(s[i + 1]) - log(s[i]))), flag;
-	}' "$2"
-}
-
-# peer-KEY-RES-eq.tsv: Blender N, Blender s, Blender CPU s, noise, lightable samples
-# at that noise, flag, lightable wall s, its fixed s, wall ratio, lightable CPU s, CPU ratio
-peer_eq() {
-	pe_p=peer-$1-$2
-	: >"$W/$pe_p-eq.tsv"
-	while read -r bn bs bc bnoise; do
-		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 2)
-		lw=$1 ls=$2 lf=$3
-		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 3)
-		lc=$1
-		set -- $(at "$bnoise" "$W/$pe_p-lt.tsv" 6 5)
-		echo "$bn $bs $bc $bnoise $ls $lf $lw $1 $(bench_calc "$bs / $lw") $lc $(bench_calc "$bc / $lc")" >>"$W/$pe_p-eq.tsv"
-	done <"$W/$pe_p-bl.tsv"
-}
 if [ "$have_blender" = 1 ]; then
 	peer_eq head "$RES"
 	for entry in $MESHES; do
@@ -530,27 +628,9 @@ small=$(bench_maxrss_kb "$W/mem-small")
 		echo "runs); Blender's time is the faster of its two seeds. *fixed s*: lightable's time"
 		echo "outside the trace at that point of the curve."
 		echo
-		peer_table() { # KEY RES TITLE
-			pt_p=peer-$1-$2
-			echo "**$3** (${2}x$2):"
-			echo
-			echo "| Blender samples | Blender s | Blender CPU s | noise | lightable samples at that noise | lightable s | of which fixed s | Blender / lightable, wall | lightable CPU s | Blender / lightable, CPU |"
-			echo "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
-			awk '{ printf "| %s | %.2f | %.2f | %.4f | %s%s | %.2f | %.2f | **%.1fx** | %.2f | **%.1fx** |\n", $1, $2, $3, $4,
-				$5, ($6 == "extrapolated" ? " (extrapolated)" : ""), $7, $8, $9, $10, $11 }' "$W/$pt_p-eq.tsv"
-			echo
-		}
-		peer_table head "$RES" "Lee Perry-Smith head"
+		peer_table head "$RES" "$(mesh_title head)"
 		for entry in $MESHES; do
-			k=${entry%%:*}
-			case $k in
-			head) title="Lee Perry-Smith head" ;;
-			bottle) title="WaterBottle" ;;
-			cloth) title="SheenCloth" ;;
-			sergei) title="Sergei (OpenArena), all three materials" ;;
-			*) title=$k ;;
-			esac
-			peer_table "$k" "$MESH_RES" "$title"
+			peer_table "${entry%%:*}" "$MESH_RES" "$(mesh_title "${entry%%:*}")"
 		done
 		echo "Targets: >= 10x on the head at ${RES}x$RES, >= 5x at ${MESH_RES}x$MESH_RES on every mesh."
 		echo "The wall-clock ratio is the target's measure on an idle machine; when the load"
@@ -566,12 +646,9 @@ small=$(bench_maxrss_kb "$W/mem-small")
 	echo "the tool's own scan of the file; *raster*, *overlaps*: the UV raster and the search for"
 	echo "overlapping islands (both in parallel bands of rows); *scene*: Embree's BVH build."
 	echo
-	echo "| mesh | triangles | whole command | start-up | mesh load | raster | scene | trace | gutters | overlaps | write |"
-	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+	fixed_header
 	for entry in $MESHES; do
-		k=${entry%%:*}
-		f=$W/peer-$k-$MESH_RES-fixed
-		echo "| $k | $(grep -c '^f ' "$LIGHTABLE_TEST_DATA/${entry#*:}") | $(bench_wall "$f") | $(bench_bake_phase "$f" start-up) | $(bench_bake_phase "$f" 'mesh load') | $(bench_bake_phase "$f" raster) | $(bench_bake_phase "$f" scene) | $(bench_bake_phase "$f" trace) | $(bench_bake_phase "$f" gutters) | $(bench_bake_phase "$f" overlaps) | $(bench_bake_phase "$f" write) |"
+		fixed_row "${entry%%:*}" "$LIGHTABLE_TEST_DATA/${entry#*:}" "$W/peer-${entry%%:*}-$MESH_RES-fixed" "$MESH_RES"
 	done
 	echo
 	echo "(*triangles*: the OBJ's face lines; SheenCloth's are quads.)"

@@ -21,43 +21,11 @@ printf 'v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nvt 0 0\nvt .5 .5\nvt 1 1\nvt .2 .2\n
 : >empty.obj
 echo 'not a directory' >afile
 
-# The existing output every case must leave alone.
+# The existing output every case must leave alone (lib.sh's refuse).
 printf 'the previous bake, precious\n' >out.exr
-sum_before=$(cksum <out.exr)
-
-# refuse DESCRIPTION WORD STATUS ARGS...: runs 'lightable bake ao ARGS -o out.exr'
-# with --bent-normals new.exr unless ARGS name their own outputs.
-refuse() {
-	d=$1; word=$2; want=$3; shift 3
-	ls -a >before.lst
-	"$LIGHTABLE" bake ao "$@" >stdout.txt 2>stderr.txt
-	rc=$?
-	# the sanitizer's own note of an allocation it refused on purpose (below) is not ours
-	if [ -n "${REFUSED_ALLOCATIONS:-}" ]; then
-		grep -v '^==[0-9]*==WARNING: AddressSanitizer failed to allocate 0x[0-9a-f]* bytes$' stderr.txt >stderr.kept
-		mv stderr.kept stderr.txt
-	fi
-	ls -a | grep -v '^std\(out\|err\)\.txt$\|^before2\?\.lst$\|^after\.lst$' >after.lst
-	errors=$(grep -c 'error:' stderr.txt)
-	# the one other line allowed is usage errors' "see 'lightable help bake ao'"
-	others=$(grep -v 'error:' stderr.txt | grep -vc "^see 'lightable help")
-	why=""
-	[ "$rc" = "$want" ] || why="$why exit $rc, not $want;"
-	[ "$errors" = 1 ] || why="$why $errors error lines;"
-	[ "$others" = 0 ] || why="$why $others other stderr lines;"
-	grep 'error:' stderr.txt | grep -q -- "$word" || why="$why error does not name '$word';"
-	grep -q 'AddressSanitizer\|LeakSanitizer\|runtime error' stderr.txt && why="$why sanitizer report;"
-	[ "$(cksum <out.exr)" = "$sum_before" ] || why="$why out.exr changed;"
-	[ ! -e new.exr ] || why="$why new.exr created;"
-	grep -v '^std\(out\|err\)\.txt$\|^before2\?\.lst$\|^after\.lst$' before.lst >before2.lst
-	cmp -s before2.lst after.lst || why="$why files left: $(comm -13 before2.lst after.lst | tr '\n' ' ');"
-	if [ -z "$why" ]; then
-		ok "$d"
-	else
-		fail "$d:$why stderr: $(head -c 300 stderr.txt)"
-	fi
-	rm -f new.exr
-}
+REFUSE_CMD="bake ao" REFUSE_KEEP=out.exr REFUSE_NEW=new.exr REFUSE_SUM=$(cksum <out.exr)
+# refuse DESCRIPTION WORD STATUS ARGS...: 'lightable bake ao ARGS'; $OUT names
+# -o out.exr and --bent-normals new.exr unless ARGS name their own outputs.
 OUT="-o out.exr --bent-normals new.exr --res 8 --samples 4"
 
 refuse "missing file" "'missing.obj'" 3 missing.obj $OUT
@@ -96,10 +64,16 @@ if ldd "$LIGHTABLE" 2>/dev/null | grep -q libasan; then
 		refuse "out of memory (--res 65536)" "'good.obj'" 5 good.obj -o new.exr --res 65536 --samples 1
 	grep -q 'out of memory' stderr.txt || fail "out of memory: the message says so ($(cat stderr.txt))"
 else
-	(ulimit -v 4194304; refuse "out of memory (--res 65536)" "'good.obj'" 5 good.obj -o new.exr --res 65536 --samples 1)
+	# a wrapper, not a subshell around refuse, so its verdict is counted
+	printf '#!/bin/sh\nulimit -v 4194304\nexec "%s" "$@"\n' "$LIGHTABLE" >limited.sh
+	chmod +x limited.sh
+	LIGHTABLE_ALL=$LIGHTABLE LIGHTABLE=./limited.sh
+	refuse "out of memory (--res 65536)" "'good.obj'" 5 good.obj -o new.exr --res 65536 --samples 1
+	LIGHTABLE=$LIGHTABLE_ALL
+	grep -q 'out of memory' stderr.txt || fail "out of memory: the message says so ($(cat stderr.txt))"
 fi
 
 # and the good mesh does bake, over the existing file, so the cases above failed for their reason
 "$LIGHTABLE" bake ao good.obj -o out.exr --res 8 --samples 4 -q 2>stderr.txt
-check "the control bake succeeds and replaces out.exr" sh -c "test \"\$(cksum <out.exr)\" != \"$sum_before\" && iinfo out.exr | grep -q '8 x    8'"
+check "the control bake succeeds and replaces out.exr" sh -c "test \"\$(cksum <out.exr)\" != \"$REFUSE_SUM\" && iinfo out.exr | grep -q '8 x    8'"
 finish

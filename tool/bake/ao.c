@@ -529,7 +529,7 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	const char *name = opt->name ? opt->name : mesh_name(m);
 	struct ray_scene rs;
 	struct texel_gbuffer gb;
-	struct ray_scene_options ropt;
+	struct ray_scene_options ropt = { 0 };
 	struct uv_raster_options uopt;
 	uint32_t *set_bits = NULL, **pairs = NULL;
 	struct bake_ctx c;
@@ -541,7 +541,6 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	memset(&rs, 0, sizeof(rs));
 	memset(&gb, 0, sizeof(gb));
 	memset(&c, 0, sizeof(c));
-	memset(&ropt, 0, sizeof(ropt));
 	memset(&uopt, 0, sizeof(uopt));
 	if (validate(m, opt, name, err))
 		return -1;
@@ -553,20 +552,20 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	/* the recorded raster numbers its samples in 32 bits: past 2^32 the search is skipped, and said so */
 	record = opt->want_overlap && (size_t)opt->width * opt->height * (size_t)(ss * ss) <= UINT32_MAX;
 	res->stats.overlap_skipped = opt->want_overlap && !record;
-	t0 = clock_seconds();
+	t0 = clock_wall_seconds();
 	if ((record ? texel_gbuffer_build_recorded : texel_gbuffer_build)(&gb, m, &uopt, err))
 		goto cleanup;
 	res->stats.raster = gb.raster.stats;
 	res->stats.covered_texels = gb.raster.stats.covered_texels;
-	res->stats.seconds_raster = clock_seconds() - t0;
+	res->stats.seconds_raster = clock_wall_seconds() - t0;
 	if (record) {
-		t0 = clock_seconds();
+		t0 = clock_wall_seconds();
 		if (uv_overlap_from_raster(&gb.raster, m, &res->overlap, err))
 			goto cleanup;
 		free(gb.raster.interiors);	/* found: the trace needs only the samples */
 		gb.raster.interiors = NULL;
 		gb.raster.ninteriors = 0;
-		res->stats.seconds_overlap = clock_seconds() - t0;
+		res->stats.seconds_overlap = clock_wall_seconds() - t0;
 	}
 	if (!gb.raster.stats.covered_texels) {
 		error_set(err, ERR_FORMAT, "'%s': no triangle covers a texel (all degenerate or outside the UV square)",
@@ -576,10 +575,10 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	threads = opt->threads > 0 ? opt->threads : omp_get_num_procs();
 	ropt.threads = threads;
 	ropt.ignore_backfaces = opt->backfaces == AO_BACKFACES_IGNORE;
-	t0 = clock_seconds();
+	t0 = clock_wall_seconds();
 	if (ray_scene_init(&rs, m, &ropt, err))
 		goto cleanup;
-	res->stats.seconds_scene = clock_seconds() - t0;
+	res->stats.seconds_scene = clock_wall_seconds() - t0;
 
 	c.rays_per_sample = opt->samples / (ss * ss) > 0 ? opt->samples / (ss * ss) : 1;
 	c.first_block = opt->target_error > 0.0 && AO_MIN_RAYS / (ss * ss) < c.rays_per_sample ?
@@ -623,20 +622,20 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 	c.bent = opt->want_bent_normals ? res->bent.data : NULL;
 	c.error = res->error.data;
 
-	t0 = clock_seconds();
+	t0 = clock_wall_seconds();
 	if (trace_all_tiles(&c, threads, &res->stats.rays)) {
 		error_set(err, ERR_NOMEM, "cannot bake '%s': out of memory for the tracing threads", name);
 		goto cleanup;
 	}
-	res->stats.seconds = clock_seconds() - t0;
+	res->stats.seconds = clock_wall_seconds() - t0;
 	if (rs.device_error[0]) {
 		error_set(err, ERR_INTERNAL, "cannot bake '%s': ray tracing failed: %s", name, rs.device_error);
 		goto cleanup;
 	}
-	t0 = clock_seconds();
+	t0 = clock_wall_seconds();
 	if (finish(&c, name, res, err))
 		goto cleanup;
-	res->stats.seconds_fill = clock_seconds() - t0;
+	res->stats.seconds_fill = clock_wall_seconds() - t0;
 	ret = 0;
 cleanup:
 	ray_scene_release(&rs);

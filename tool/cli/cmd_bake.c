@@ -53,23 +53,6 @@ struct bake_args {
 	struct ao_options ao;
 };
 
-static int parse_size(const char *s, int *w, int *h)
-{
-	char *x = strchr(s, 'x');
-	char buf[64];
-	long a, b;
-
-	if (!x || strlen(s) >= sizeof(buf))
-		return -1;
-	memcpy(buf, s, (size_t)(x - s));
-	buf[x - s] = '\0';
-	if (cli_parse_int(buf, 1, 65536, &a) || cli_parse_int(x + 1, 1, 65536, &b))
-		return -1;
-	*w = (int)a;
-	*h = (int)b;
-	return 0;
-}
-
 enum { O_OUTPUT = 'o', O_RES = 256, O_SIZE, O_SAMPLES, O_ERROR, O_DISTANCE, O_FALLOFF, O_BACKFACES,
        O_SUPERSAMPLE, O_MARGIN, O_MATERIAL, O_BENT, O_TYPE, O_SEED, O_THREADS };
 
@@ -113,17 +96,6 @@ const struct command cmd_bake_entry = {
 	"bake", cmd_bake, "bake texture maps from a mesh (bake ao)", &bake_spec, NULL
 };
 
-/* A value from a fixed set of names: the index, or -1. */
-static int pick_name(const char *value, const char *const *names, int n)
-{
-	int i;
-
-	for (i = 0; i < n; i++)
-		if (!strcmp(value, names[i]))
-			return i;
-	return -1;
-}
-
 static int on_bake_option(void *ctx, int id, const char *value)
 {
 	static const char *const falloffs[] = { "none", "linear", "smooth" };
@@ -144,7 +116,7 @@ static int on_bake_option(void *ctx, int id, const char *value)
 		a->ao.width = a->ao.height = (int)v;
 		break;
 	case O_SIZE:
-		if (parse_size(value, &a->ao.width, &a->ao.height))
+		if (cli_parse_size(value, &a->ao.width, &a->ao.height))
 			return cli_usage_error("bake ao", "--size takes WxH (e.g. 2048x1024), not '%s'", value);
 		break;
 	case O_SAMPLES:
@@ -171,12 +143,12 @@ static int on_bake_option(void *ctx, int id, const char *value)
 		break;
 	}
 	case O_FALLOFF:
-		if ((k = pick_name(value, falloffs, 3)) < 0)
+		if ((k = cli_pick_name(value, falloffs, 3)) < 0)
 			return cli_usage_error("bake ao", "--falloff takes none, linear or smooth, not '%s'", value);
 		a->ao.falloff = (enum ao_falloff)k;
 		break;
 	case O_BACKFACES:
-		if ((k = pick_name(value, backfaces, 2)) < 0)
+		if ((k = cli_pick_name(value, backfaces, 2)) < 0)
 			return cli_usage_error("bake ao", "--backfaces takes count or ignore, not '%s'", value);
 		a->ao.backfaces = (enum ao_backfaces)k;
 		break;
@@ -203,7 +175,7 @@ static int on_bake_option(void *ctx, int id, const char *value)
 		a->ao.want_bent_normals = 1;
 		break;
 	case O_TYPE:
-		if ((k = pick_name(value, types, 4)) < 0)
+		if ((k = cli_pick_name(value, types, 4)) < 0)
 			return cli_usage_error("bake ao", "--type takes uint8, uint16, half or float, not '%s'", value);
 		a->type = type_of[k];
 		break;
@@ -223,7 +195,7 @@ static int on_bake_option(void *ctx, int id, const char *value)
 
 static int parse_args(int argc, char **argv, struct bake_args *a)
 {
-	int first;
+	int rc;
 
 	memset(a, 0, sizeof(*a));
 	a->ao.width = a->ao.height = BAKE_AO_DEFAULT_RES;
@@ -234,18 +206,10 @@ static int parse_args(int argc, char **argv, struct bake_args *a)
 	a->ao.falloff = BAKE_AO_DEFAULT_FALLOFF;
 	a->ao.supersample = 1;
 	a->ao.margin = BAKE_AO_DEFAULT_MARGIN;
-	first = cli_parse(&bake_spec, argc, argv, on_bake_option, a);
-	if (first == CLI_HELP_SHOWN) {
-		a->help_shown = 1;
-		return 0;
-	}
-	if (first < 0)
-		return -first;
-	if (first >= argc)
-		return cli_usage_error("bake ao", "no mesh given");
-	if (first + 1 < argc)
-		return cli_usage_error("bake ao", "one mesh at a time ('%s' is extra)", argv[first + 1]);
-	a->mesh_path = argv[first];
+	rc = cli_parse_one(&bake_spec, argc, argv, on_bake_option, a, "mesh", &a->mesh_path,
+			   &a->help_shown);
+	if (rc || a->help_shown)
+		return rc;
 	if (!a->out_path)
 		return cli_usage_error("bake ao", "no output given (-o FILE)");
 	if (a->bent_path && !strcmp(a->bent_path, a->out_path))
@@ -488,10 +452,10 @@ static int bake_ao_main(int argc, char **argv)
 	if (rc || a.help_shown)
 		return rc;
 
-	t_start = clock_process_seconds();
+	t_start = clock_age_seconds();
 	if (mesh_read(a.mesh_path, &m, &err))
 		return cli_fail(&err, EXIT_INPUT);
-	t_load = clock_process_seconds() - t_start;
+	t_load = clock_age_seconds() - t_start;
 	if (!m.corner_uvs) {
 		error_set(&err, ERR_FORMAT, "'%s' has no UVs: AO is baked in UV space; unwrap the mesh first",
 			  a.mesh_path);
@@ -569,13 +533,13 @@ static int bake_ao_main(int argc, char **argv)
 	wopt.meta = meta;
 	wopt.nmeta = nmeta;
 	wopt.dither = 1;	/* only 8-bit outputs are dithered */
-	t_write = clock_process_seconds();
+	t_write = clock_age_seconds();
 	if (write_outputs(&a, &res, &wopt, out_tmp, bent_tmp, &err)) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
 	out_tmp[0] = bent_tmp[0] = '\0';
-	t_write = clock_process_seconds() - t_write;
+	t_write = clock_age_seconds() - t_write;
 	if (cli_verbosity >= 1) {
 		char target[96] = "";
 		if (a.ao.target_error > 0.0)
@@ -584,7 +548,7 @@ static int bake_ao_main(int argc, char **argv)
 				 (double)res.stats.covered_texels);
 		fprintf(stderr, "baked '%s' %dx%d, %s -> '%s': %.2f s (trace %.2f s, %.1f Mrays/s), "
 			"%.1f rays/texel of %d, est. error %.4f rms%s, distance %s\n",
-			a.mesh_path, a.ao.width, a.ao.height, materials, a.out_path, clock_process_seconds(),
+			a.mesh_path, a.ao.width, a.ao.height, materials, a.out_path, clock_age_seconds(),
 			res.stats.seconds, res.stats.seconds > 0 ? (double)res.stats.rays / res.stats.seconds * 1e-6 : 0.0,
 			res.stats.rays_per_texel, a.ao.samples, res.stats.error_rms, target, distance);
 	}

@@ -1,17 +1,9 @@
-/* clock.c - monotonic seconds and the process's age (see clock.h). */
+/* clock.c - the process's age (see clock.h). */
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
 #include "core/clock.h"
-
-double clock_seconds(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* The process's start in seconds since boot, or -1. */
 static double start_since_boot(void)
@@ -40,16 +32,16 @@ static double start_since_boot(void)
 	return (double)start / (double)ticks;
 }
 
-double clock_process_seconds(void)
+double clock_age_seconds(void)
 {
 	static double first = -1.0;
 	struct timespec ts;
 	double start;
 
 	if (first < 0.0)
-		first = clock_seconds();
+		first = clock_wall_seconds();
 	start = start_since_boot();
 	if (start < 0.0 || clock_gettime(CLOCK_BOOTTIME, &ts) != 0)
-		return clock_seconds() - first;
+		return clock_wall_seconds() - first;
 	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec - start;
 }

@@ -38,14 +38,30 @@ static unsigned hit_n_prim(const struct RTCHitN *hit, unsigned n, unsigned i)
 	return ((const unsigned *)hit)[5 * n + i];
 }
 
+static float hit_n_float(const struct RTCHitN *hit, unsigned n, unsigned i, unsigned field)
+{
+	return ((const float *)hit)[field * n + i];
+}
+
 /*
- * Rejects hits on the ray's own triangle, and back-face hits when asked.
- * Called by Embree for each candidate hit; 'valid' lanes set to 0 are
- * ignored and traversal goes on.
+ * The filter is the query's, not the geometry's (a context filter: Embree
+ * calls it with the context the query was given), so a query that needs
+ * none, camera rays of a scene without cut-outs, pays nothing for it.
+ */
+struct ray_context {
+	struct RTCIntersectContext ctx;		/* first: Embree hands the callback &ctx */
+	const struct ray_scene *rs;
+};
+
+/*
+ * Rejects hits on the ray's own triangle, back-face hits when asked, and
+ * hits where the alpha test cuts the surface out.  Called by Embree for
+ * each candidate hit; 'valid' lanes set to 0 are ignored and traversal
+ * goes on.
  */
 static void filter_hits(const struct RTCFilterFunctionNArguments *args)
 {
-	const struct ray_scene *rs = args->geometryUserPtr;
+	const struct ray_scene *rs = ((const struct ray_context *)args->context)->rs;
 	unsigned i;
 
 	for (i = 0; i < args->N; i++) {
@@ -62,9 +78,15 @@ static void filter_hits(const struct RTCFilterFunctionNArguments *args)
 			float d = ray_n_float(args->ray, args->N, i, 4) * n[0] +
 				  ray_n_float(args->ray, args->N, i, 5) * n[1] +
 				  ray_n_float(args->ray, args->N, i, 6) * n[2];
-			if (d > 0.0f)
+			if (d > 0.0f) {
 				args->valid[i] = 0;
+				continue;
+			}
 		}
+		if (rs->alpha_test && rs->alpha_tris[prim] &&
+		    !rs->alpha_test(rs->alpha_ctx, prim, hit_n_float(args->hit, args->N, i, 3),
+				    hit_n_float(args->hit, args->N, i, 4)))
+			args->valid[i] = 0;
 	}
 }
 
@@ -111,8 +133,9 @@ int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
 	memcpy(vb, m->positions, 3 * m->nverts * sizeof(float));
 	memcpy(ib, m->tri_verts, 3 * m->ntris * sizeof(unsigned));
 	rtcSetGeometryUserData(geom, rs);
-	rtcSetGeometryOccludedFilterFunction(geom, filter_hits);
-	rtcSetGeometryIntersectFilterFunction(geom, filter_hits);
+	rs->no_filter = opt && opt->no_filter;
+	if (!rs->no_filter)
+		rtcSetSceneFlags(rs->scene, RTC_SCENE_FLAG_CONTEXT_FILTER_FUNCTION);
 	rtcCommitGeometry(geom);
 	rtcAttachGeometry(rs->scene, geom);
 	rtcReleaseGeometry(geom);
@@ -142,6 +165,14 @@ void ray_scene_release(struct ray_scene *rs)
 	rs->tri_normals = NULL;
 }
 
+void ray_scene_set_alpha_test(struct ray_scene *rs, const uint8_t *tris, ray_alpha_fn fn,
+			      const void *ctx)
+{
+	rs->alpha_tris = tris;
+	rs->alpha_test = tris ? fn : NULL;
+	rs->alpha_ctx = ctx;
+}
+
 void ray_thread_init(void)
 {
 	/* Embree's recommendation for every thread that traces. */
@@ -149,22 +180,47 @@ void ray_thread_init(void)
 	_MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
 }
 
+/* One query over n rays with Embree's coherence hint (rays.h), filtered or not. */
+static void trace_stream(const struct ray_scene *rs, void *rays, unsigned n, int occlusion,
+			 enum RTCIntersectContextFlags flags, int filtered)
+{
+	struct ray_context rc;
+
+	rtcInitIntersectContext(&rc.ctx);
+	rc.ctx.flags = flags;
+	rc.ctx.filter = filtered && !rs->no_filter ? filter_hits : NULL;
+	rc.rs = rs;
+	if (occlusion)
+		rtcOccluded1M(rs->scene, &rc.ctx, rays, n, sizeof(struct RTCRay));
+	else
+		rtcIntersect1M(rs->scene, &rc.ctx, rays, n, sizeof(struct RTCRayHit));
+}
+
 void ray_occluded_stream(const struct ray_scene *rs, struct RTCRay *rays, unsigned n)
 {
-	struct RTCIntersectContext ctx;
-
-	rtcInitIntersectContext(&ctx);
-	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-	rtcOccluded1M(rs->scene, &ctx, rays, n, sizeof(struct RTCRay));
+	trace_stream(rs, rays, n, 1, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT, 1);
 }
 
 void ray_intersect_stream(const struct ray_scene *rs, struct RTCRayHit *rays, unsigned n)
 {
-	struct RTCIntersectContext ctx;
+	trace_stream(rs, rays, n, 0, RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT, 1);
+}
 
-	rtcInitIntersectContext(&ctx);
-	ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-	rtcIntersect1M(rs->scene, &ctx, rays, n, sizeof(struct RTCRayHit));
+void ray_occluded_coherent(const struct ray_scene *rs, struct RTCRay *rays, unsigned n)
+{
+	trace_stream(rs, rays, n, 1, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, 1);
+}
+
+void ray_intersect_coherent(const struct ray_scene *rs, struct RTCRayHit *rays, unsigned n)
+{
+	trace_stream(rs, rays, n, 0, RTC_INTERSECT_CONTEXT_FLAG_COHERENT, 1);
+}
+
+void ray_intersect_camera(const struct ray_scene *rs, struct RTCRayHit *rays, unsigned n)
+{
+	/* no origin triangle to skip: the filter only for an alpha test (or back faces) */
+	trace_stream(rs, rays, n, 0, RTC_INTERSECT_CONTEXT_FLAG_COHERENT,
+		     rs->alpha_test != NULL || rs->ignore_backfaces);
 }
 
 struct vec3 ray_offset_origin(const double p[3], struct vec3 n, float magnitude)
@@ -178,10 +234,22 @@ struct vec3 ray_offset_origin(const double p[3], struct vec3 n, float magnitude)
 	 * the rounded origin stands at least MARGIN_ULPS off the plane.
 	 */
 	const double margin_ulps = 2.0;
-	double m = magnitude > FLT_MIN ? magnitude : FLT_MIN;
-	double ulp = (double)nextafterf((float)m, INFINITY) - (float)m;
+	float m = magnitude > FLT_MIN ? magnitude : FLT_MIN;
+	uint32_t bits;
+	float scale;
+	double ulp;
 	struct vec3 o = v3(0, 0, 0);
 	int k;
+
+	/*
+	 * The spacing of floats at m, nextafterf(m, inf) - m for a normal m,
+	 * from its exponent bits alone (2^(e - 23)), without the libm call:
+	 * every shadow ray of the renderer comes through here.
+	 */
+	memcpy(&bits, &m, sizeof(bits));
+	bits &= 0x7f800000u;
+	memcpy(&scale, &bits, sizeof(scale));
+	ulp = (double)scale * (1.0 / 8388608.0);
 
 	for (k = 2; k <= 16; k *= 2) {
 		double off = k * ulp, d;
