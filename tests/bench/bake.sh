@@ -53,7 +53,11 @@ HON_BUDGET=1024
 # only the speed at equal noise against Blender and the fixed costs (4b),
 # on those meshes (the head at RES, the others at MESH_RES); its fragment
 # says it is partial and which meshes it left out.
+# BENCH_BAKE_HONESTY="bottle ...": the same for the honesty of the
+# per-texel estimate (4c); with both, both.
 PEERS_ONLY=${BENCH_BAKE_PEERS:-}
+HONESTY_ONLY=${BENCH_BAKE_HONESTY:-}
+PARTIAL=$(echo $PEERS_ONLY $HONESTY_ONLY)
 if [ "$BENCH_QUICK" = 1 ]; then
 	RES=128 SWEEP="4 16 64" SWEEP_REPEAT_MAX=16 REF_SAMPLES=512 RATIO_SAMPLES=64 PERF_SAMPLES=16 RAW_POINTS=10000
 	BL_SAMPLES="4 16" BL_CHECK_RES=64 BL_CHECK_SAMPLES=64 MEM_RES=512
@@ -67,10 +71,10 @@ done
 have_blender=0
 command -v blender >/dev/null 2>&1 && have_blender=1
 BL="blender -b --factory-startup -t 2 --python $BENCH_ROOT/tests/bench/blender_ao.py --"
-if [ -n "$PEERS_ONLY" ]; then
-	[ "$have_blender" = 1 ] || bench_die "BENCH_BAKE_PEERS needs blender"
-	for k in $PEERS_ONLY; do
-		echo " $MESHES " | tr '\t\n' '  ' | grep -q " $k:" || bench_die "BENCH_BAKE_PEERS: no mesh '$k' (one of: $(for e in $MESHES; do printf '%s ' "${e%%:*}"; done))"
+if [ -n "$PARTIAL" ]; then
+	[ -z "$PEERS_ONLY" ] || [ "$have_blender" = 1 ] || bench_die "BENCH_BAKE_PEERS needs blender"
+	for k in $PARTIAL; do
+		echo " $MESHES " | tr '\t\n' '  ' | grep -q " $k:" || bench_die "BENCH_BAKE_PEERS, BENCH_BAKE_HONESTY: no mesh '$k' (one of: $(for e in $MESHES; do printf '%s ' "${e%%:*}"; done))"
 	done
 fi
 have_perf=0
@@ -123,7 +127,7 @@ reference() {
 }
 
 : >"$W/commands"
-if [ -z "$PEERS_ONLY" ]; then
+if [ -z "$PARTIAL" ]; then
 reference "$RES"
 REF_MAIN=$REF
 REF_MAIN_STATE=$REF_STATE
@@ -225,7 +229,7 @@ if [ "$have_blender" = 1 ]; then
 	bench_cmd "build/bench/ao_error --mesh $MESH_SHOWN --centres-only bl.exr ref.exr    # and --flip-y; and seed 1 against seed 0"
 
 fi
-fi	# not PEERS_ONLY
+fi	# not PARTIAL
 
 # at E FILE ECOL COSTCOL: the cost (column COSTCOL) at error E along a sweep
 # whose column 1 is the sample count and ECOL the error (falling as samples
@@ -276,6 +280,82 @@ fixed_header() {
 fixed_row() {
 	f=$3
 	echo "| $1 | $4 | $(grep -c '^f ' "$2") | $(bench_wall "$f") | $(bench_bake_phase "$f" start-up) | $(bench_bake_phase "$f" 'mesh load') | $(bench_bake_phase "$f" raster) | $(bench_bake_phase "$f" scene) | $(bench_bake_phase "$f" trace) | $(bench_bake_phase "$f" gutters) | $(bench_bake_phase "$f" overlaps) | $(bench_bake_phase "$f" write) |"
+}
+
+# honesty_run KEY MESH: ao_honesty over HON_RUNS against two HON_REF_SAMPLES
+# references, into W/hon-KEY-RUN.out
+honesty_run() {
+	hr_k=$1 hr_m=$2
+	reference "$MESH_RES" "$hr_m" "$HON_REF_SAMPLES" 1
+	ref_a=$REF
+	reference "$MESH_RES" "$hr_m" "$HON_REF_SAMPLES" 2
+	ref_b=$REF
+	for h in $HON_RUNS; do
+		case $h in
+		e*) args="--samples $HON_BUDGET --error ${h#e}" ;;
+		*) args="--samples $h" ;;
+		esac
+		bench_log "honesty of the estimate on '$hr_k': $args"
+		# shellcheck disable=SC2086
+		"$AO_HONESTY" "$hr_m" --ref "$ref_a" --ref "$ref_b" --res "$MESH_RES" --distance "$DIST" $args \
+			>"$W/hon-$hr_k-$h.out" || bench_die "ao_honesty failed on '$hr_k' ($args)"
+	done
+}
+# honesty_tables KEY...: the honesty and what-adaptive-saves tables
+honesty_tables() {
+	echo "### Is the per-texel error estimate honest?"
+	echo
+	echo "\`tests/bench/ao_honesty.c\` bakes each mesh in process at ${MESH_RES}x$MESH_RES ($DIST, no falloff)"
+	echo "and compares every covered texel's estimated standard error (the one \`--error\` stops"
+	echo "on and the summary line reports) with its measured error against the mean of two"
+	echo "$HON_REF_SAMPLES-sample bakes with seeds 1 and 2, whose own noise (their difference) is taken"
+	echo "out in quadrature. *ratio*: measured RMS error / RMS estimate; 1 is exact, below 1"
+	echo "the estimate errs high (it is built to: ao.c), above 1 it would be optimistic. Per bin"
+	echo "of the estimate (a factor of 2 wide; bins of fewer than 100 texels left out):"
+	echo
+	echo "| mesh | run | rays/texel | est. error (RMS) | measured | ratio | ratio per bin of the estimate (share of texels) |"
+	echo "|---|---|---:|---:|---:|---:|---|"
+	for k in "$@"; do
+		for h in $HON_RUNS; do
+			case $h in e*) run="\`--error ${h#e}\`" ;; *) run="$h rays" ;; esac
+			awk -v k="$k" -v run="$run" '$1 == "all" { printf "| %s | %s | %.1f | %.4f | %.4f | %.2f | ", k, run, $5, $7, $9, $13 }
+				$1 == "bin" { b = b sprintf("%s%g-%g: %.2f (%.0f%%)", (b == "" ? "" : "; "), $2, $3, $13, 100 * $5 / tot) }
+				END { print b " |" }' tot="$(awk '$1 == "all" { print $3 }' "$W/hon-$k-$h.out")" "$W/hon-$k-$h.out"
+		done
+	done
+	echo
+	echo "**What adaptive sampling saves.** A fixed budget spending the same mean rays per"
+	echo "texel as each \`--error\` run would have measured (log-log interpolation between the"
+	echo "fixed runs above):"
+	echo
+	echo "| mesh | run | rays/texel | measured RMSE | fixed budget of the same rays: RMSE | max. per-texel estimate |"
+	echo "|---|---|---:|---:|---:|---:|"
+	for k in "$@"; do
+		: >"$W/hon-$k-fixed.tsv"
+		for h in $HON_RUNS; do
+			case $h in e*) ;; *) awk '$1 == "all" { print $5, $9 }' "$W/hon-$k-$h.out" >>"$W/hon-$k-fixed.tsv" ;; esac
+		done
+		for h in $HON_RUNS; do
+			case $h in e*) ;; *) continue ;; esac
+			rays=$(awk '$1 == "all" { print $5 }' "$W/hon-$k-$h.out")
+			fixed=$(awk -v r="$rays" '{ n++; x[n] = $1; y[n] = $2 } END {
+				if (n < 2) { printf "n/a"; exit }
+				for (i = 1; i < n; i++) if (x[i] <= r && r <= x[i + 1]) break;
+				if (i == n) i = (r < x[1]) ? 1 : n - 1;
+				f = (log(r) - log(x[i])) / (log(x[i + 1]) - log(x[i]));
+				printf "%.4f", exp(log(y[i]) + f * (log(y[i + 1]) - log(y[i]))) }' "$W/hon-$k-fixed.tsv")
+			awk -v k="$k" -v run="\`--error ${h#e}\`" -v f="$fixed" '$1 == "bin" { top = $3 }
+				$1 == "all" { line = sprintf("| %s | %s | %.1f | %.4f | %s |", k, run, $5, $9, f) }
+				END { printf "%s < %g |\n", line, top }' "$W/hon-$k-$h.out"
+		done
+	done
+	echo
+	echo "Stopping each texel at a target error is a per-texel guarantee, not the least RMSE"
+	echo "per ray: for the least RMSE a texel's rays would grow with the square root of its"
+	echo "variance, not in proportion (docs/bake.md). It saves rays where many texels are"
+	echo "easy (wholly open or closed within the distance), and spends more where texels are"
+	echo "alike."
+	echo
 }
 
 # -- 4b. speed at equal noise, every mesh, side by side with Blender -----------
@@ -350,14 +430,23 @@ mesh_title() {
 	*) echo "$1" ;;
 	esac
 }
-bench_cmd "# every mesh M (and the head at $RES), each sample count S, seeds 0 and 1; noise = RMSE(seed 0, seed 1) / sqrt(2):"
-bench_cmd "build/lightable bake ao M -o sS-SEED.exr --type float --res $MESH_RES --samples S --distance $DIST --falloff none --seed SEED -v; build/bench/ao_error --mesh M --centres-only sS-0.exr sS-1.exr"
-bench_cmd "blender -b --factory-startup -t 2 --python tests/bench/blender_ao.py -- M blS-SEED.exr $MESH_RES S $DIST SEED; build/bench/ao_error --mesh M --centres-only blS-0.exr blS-1.exr    # S in $BL_SAMPLES"
-bench_cmd "build/lightable bake ao M -o one.exr --res $MESH_RES --samples 1 --distance $DIST --falloff none -v    # the fixed costs, best of 3"
-
-if [ -n "$PEERS_ONLY" ]; then
+# peer_commands: the reproduce lines of 4b
+peer_commands() {
+	bench_cmd "# every mesh M (and the head at $RES), each sample count S, seeds 0 and 1; noise = RMSE(seed 0, seed 1) / sqrt(2):"
+	bench_cmd "build/lightable bake ao M -o sS-SEED.exr --type float --res $MESH_RES --samples S --distance $DIST --falloff none --seed SEED -v; build/bench/ao_error --mesh M --centres-only sS-0.exr sS-1.exr"
+	bench_cmd "blender -b --factory-startup -t 2 --python tests/bench/blender_ao.py -- M blS-SEED.exr $MESH_RES S $DIST SEED; build/bench/ao_error --mesh M --centres-only blS-0.exr blS-1.exr    # S in $BL_SAMPLES"
+	bench_cmd "build/lightable bake ao M -o one.exr --res $MESH_RES --samples 1 --distance $DIST --falloff none -v    # the fixed costs, best of 3"
+}
+[ -n "$PARTIAL" ] && [ -z "$PEERS_ONLY" ] || peer_commands
+if [ -n "$PARTIAL" ]; then
 	left="" peers_load0=$(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g')
 	for entry in $MESHES; do
+		case " $HONESTY_ONLY " in *" ${entry%%:*} "*) honesty_run "${entry%%:*}" "$LIGHTABLE_TEST_DATA/${entry#*:}" ;; esac
+	done
+	[ -z "$HONESTY_ONLY" ] || bench_cmd "build/lightable bake ao M -o refSEED.exr --type float --res $MESH_RES --samples $HON_REF_SAMPLES --distance $DIST --falloff none --seed SEED    # SEED 1 and 2; M: $HONESTY_ONLY" &&
+		bench_cmd "build/bench/ao_honesty M --ref ref1.exr --ref ref2.exr --res $MESH_RES --distance $DIST --samples S    # S in 16 64 256; and --samples $HON_BUDGET --error E, E in 0.02 0.01"
+	for entry in $MESHES; do
+		[ -n "$PEERS_ONLY" ] || break
 		key=${entry%%:*}
 		m=$LIGHTABLE_TEST_DATA/${entry#*:}
 		case " $PEERS_ONLY " in *" $key "*) ;; *) left="$left $key"; continue ;; esac
@@ -371,36 +460,49 @@ if [ -n "$PEERS_ONLY" ]; then
 		fi
 	done
 	{
-		echo "## bake ao: speed at equal noise against Blender (partial run)"
+		echo "## bake ao (partial run)"
 		echo
-		echo "A partial run of the bake section (\`BENCH_BAKE_PEERS=\"$PEERS_ONLY\" make bench\`"
-		echo "with the section \`bake\` alone), for a machine other agents share: only the"
-		echo "speed at equal noise against Blender and the fixed costs, on$(for k in $PEERS_ONLY; do
-			[ "$k" = head ] && printf ' the head at %sx%s,' "$RES" "$RES" || printf ' %s at %sx%s,' "$k" "$MESH_RES" "$MESH_RES"; done | sed 's/,$//');"
-		echo "left out:${left:- nothing} (and the head at ${MESH_RES}x$MESH_RES). Load average (1, 5, 15 min): $peers_load0 at the start, $(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g') at the end."
-		echo "Side by side in one run, the same mesh, size, distance ($DIST, no falloff) and"
-		echo "threads (2); $(blender --version 2>/dev/null | head -n 1) (\`tests/bench/blender_ao.py\`) timed on its"
-		echo "\`bpy.ops.object.bake\` call only, lightable on its whole command. Each tool's *noise*"
-		echo "is its own: the RMSE between its bakes with seeds 0 and 1 over the texels whose"
-		echo "centre lies inside a triangle, divided by sqrt(2). lightable's cost at Blender's"
-		echo "noise is interpolated on the log-log curve of its own sweep; *fixed s*: its time"
-		echo "outside the trace at that point of the curve."
+		echo "A partial run of the bake section (\`BENCH_BAKE_PEERS=\"$PEERS_ONLY\" BENCH_BAKE_HONESTY=\"$HONESTY_ONLY\""
+		echo "sh tests/bench/run.sh build OUT.md bake\`) for a machine other agents share, on commit"
+		echo "$(git -C "$BENCH_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown). Load average (1, 5, 15 min): $peers_load0 at the start, $(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g') at the end."
+		if [ -n "$PEERS_ONLY" ]; then
+			echo
+			echo "### Speed at equal noise against Blender"
+			echo
+			echo "On$(for k in $PEERS_ONLY; do
+				[ "$k" = head ] && printf ' the head at %sx%s,' "$RES" "$RES" || printf ' %s at %sx%s,' "$k" "$MESH_RES" "$MESH_RES"; done | sed 's/,$//');"
+			echo "left out:${left:- nothing} (and the head at ${MESH_RES}x$MESH_RES)."
+			echo "Side by side in one run, the same mesh, size, distance ($DIST, no falloff) and"
+			echo "threads (2); $(blender --version 2>/dev/null | head -n 1) (\`tests/bench/blender_ao.py\`) timed on its"
+			echo "\`bpy.ops.object.bake\` call only, lightable on its whole command. Each tool's *noise*"
+			echo "is its own: the RMSE between its bakes with seeds 0 and 1 over the texels whose"
+			echo "centre lies inside a triangle, divided by sqrt(2). lightable's cost at Blender's"
+			echo "noise is interpolated on the log-log curve of its own sweep; *fixed s*: its time"
+			echo "outside the trace at that point of the curve."
+			echo
+			for k in $PEERS_ONLY; do
+				if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
+				peer_table "$k" "$r" "$(mesh_title "$k")"
+			done
+			echo "Targets: >= 10x on the head at ${RES}x$RES, >= 5x at ${MESH_RES}x$MESH_RES on every mesh."
+			echo "When the load average exceeds the core count (2) the two tools may have had"
+			echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
+			echo
+			echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
+			echo
+			fixed_header
+			for k in $PEERS_ONLY; do
+				if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
+				for entry in $MESHES; do [ "${entry%%:*}" = "$k" ] && fixed_row "$k" "$LIGHTABLE_TEST_DATA/${entry#*:}" "$W/peer-$k-$r-fixed" "$r"; done
+			done
+		fi
+		if [ -n "$HONESTY_ONLY" ]; then
+			echo
+			# shellcheck disable=SC2086
+			honesty_tables $HONESTY_ONLY
+		fi
 		echo
-		for k in $PEERS_ONLY; do
-			if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
-			peer_table "$k" "$r" "$(mesh_title "$k")"
-		done
-		echo "Targets: >= 10x on the head at ${RES}x$RES, >= 5x at ${MESH_RES}x$MESH_RES on every mesh."
-		echo "When the load average exceeds the core count (2) the two tools may have had"
-		echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
-		echo
-		echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
-		echo
-		fixed_header
-		for k in $PEERS_ONLY; do
-			if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
-			for entry in $MESHES; do [ "${entry%%:*}" = "$k" ] && fixed_row "$k" "$LIGHTABLE_TEST_DATA/${entry#*:}" "$W/peer-$k-$r-fixed" "$r"; done
-		done
+		echo "Reproduce:"
 		echo
 		echo '```'
 		cat "$W/commands"
@@ -417,22 +519,7 @@ for entry in $MESHES; do
 done
 # -- 4c. the per-texel error estimate, and adaptive sampling --------------------
 for entry in $MESHES; do
-	key=${entry%%:*}
-	m=$LIGHTABLE_TEST_DATA/${entry#*:}
-	reference "$MESH_RES" "$m" "$HON_REF_SAMPLES" 1
-	ref_a=$REF
-	reference "$MESH_RES" "$m" "$HON_REF_SAMPLES" 2
-	ref_b=$REF
-	for h in $HON_RUNS; do
-		case $h in
-		e*) args="--samples $HON_BUDGET --error ${h#e}" ;;
-		*) args="--samples $h" ;;
-		esac
-		bench_log "honesty of the estimate on '$key': $args"
-		# shellcheck disable=SC2086
-		"$AO_HONESTY" "$m" --ref "$ref_a" --ref "$ref_b" --res "$MESH_RES" --distance "$DIST" $args \
-			>"$W/hon-$key-$h.out" || bench_die "ao_honesty failed on '$key' ($args)"
-	done
+	honesty_run "${entry%%:*}" "$LIGHTABLE_TEST_DATA/${entry#*:}"
 done
 bench_cmd "build/lightable bake ao M -o refSEED.exr --type float --res $MESH_RES --samples $HON_REF_SAMPLES --distance $DIST --falloff none --seed SEED    # SEED 1 and 2"
 bench_cmd "build/bench/ao_honesty M --ref ref1.exr --ref ref2.exr --res $MESH_RES --distance $DIST --samples S    # S in 16 64 256; and --samples $HON_BUDGET --error E, E in 0.02 0.01"
@@ -653,61 +740,7 @@ small=$(bench_maxrss_kb "$W/mem-small")
 	echo
 	echo "(*triangles*: the OBJ's face lines; SheenCloth's are quads.)"
 	echo
-	echo "### Is the per-texel error estimate honest?"
-	echo
-	echo "\`tests/bench/ao_honesty.c\` bakes each mesh in process at ${MESH_RES}x$MESH_RES ($DIST, no falloff)"
-	echo "and compares every covered texel's estimated standard error (the one \`--error\` stops"
-	echo "on and the summary line reports) with its measured error against the mean of two"
-	echo "$HON_REF_SAMPLES-sample bakes with seeds 1 and 2, whose own noise (their difference) is taken"
-	echo "out in quadrature. *ratio*: measured RMS error / RMS estimate; 1 is exact, below 1"
-	echo "the estimate errs high (it is built to: ao.c), above 1 it would be optimistic. Per bin"
-	echo "of the estimate (a factor of 2 wide; bins of fewer than 100 texels left out):"
-	echo
-	echo "| mesh | run | rays/texel | est. error (RMS) | measured | ratio | ratio per bin of the estimate (share of texels) |"
-	echo "|---|---|---:|---:|---:|---:|---|"
-	for entry in $MESHES; do
-		k=${entry%%:*}
-		for h in $HON_RUNS; do
-			case $h in e*) run="\`--error ${h#e}\`" ;; *) run="$h rays" ;; esac
-			awk -v k="$k" -v run="$run" '$1 == "all" { printf "| %s | %s | %.1f | %.4f | %.4f | %.2f | ", k, run, $5, $7, $9, $13 }
-				$1 == "bin" { b = b sprintf("%s%g-%g: %.2f (%.0f%%)", (b == "" ? "" : "; "), $2, $3, $13, 100 * $5 / tot) }
-				END { print b " |" }' tot="$(awk '$1 == "all" { print $3 }' "$W/hon-$k-$h.out")" "$W/hon-$k-$h.out"
-		done
-	done
-	echo
-	echo "**What adaptive sampling saves.** A fixed budget spending the same mean rays per"
-	echo "texel as each \`--error\` run would have measured (log-log interpolation between the"
-	echo "fixed runs above):"
-	echo
-	echo "| mesh | run | rays/texel | measured RMSE | fixed budget of the same rays: RMSE | max. per-texel estimate |"
-	echo "|---|---|---:|---:|---:|---:|"
-	for entry in $MESHES; do
-		k=${entry%%:*}
-		: >"$W/hon-$k-fixed.tsv"
-		for h in $HON_RUNS; do
-			case $h in e*) ;; *) awk '$1 == "all" { print $5, $9 }' "$W/hon-$k-$h.out" >>"$W/hon-$k-fixed.tsv" ;; esac
-		done
-		for h in $HON_RUNS; do
-			case $h in e*) ;; *) continue ;; esac
-			rays=$(awk '$1 == "all" { print $5 }' "$W/hon-$k-$h.out")
-			fixed=$(awk -v r="$rays" '{ n++; x[n] = $1; y[n] = $2 } END {
-				if (n < 2) { printf "n/a"; exit }
-				for (i = 1; i < n; i++) if (x[i] <= r && r <= x[i + 1]) break;
-				if (i == n) i = (r < x[1]) ? 1 : n - 1;
-				f = (log(r) - log(x[i])) / (log(x[i + 1]) - log(x[i]));
-				printf "%.4f", exp(log(y[i]) + f * (log(y[i + 1]) - log(y[i]))) }' "$W/hon-$k-fixed.tsv")
-			awk -v k="$k" -v run="\`--error ${h#e}\`" -v f="$fixed" '$1 == "bin" { top = $3 }
-				$1 == "all" { line = sprintf("| %s | %s | %.1f | %.4f | %s |", k, run, $5, $9, f) }
-				END { printf "%s < %g |\n", line, top }' "$W/hon-$k-$h.out"
-		done
-	done
-	echo
-	echo "Stopping each texel at a target error is a per-texel guarantee, not the least RMSE"
-	echo "per ray: for the least RMSE a texel's rays would grow with the square root of its"
-	echo "variance, not in proportion (docs/bake.md). It saves rays where many texels are"
-	echo "easy (wholly open or closed within the distance), and spends more where texels are"
-	echo "alike."
-	echo
+	honesty_tables $(for entry in $MESHES; do printf '%s ' "${entry%%:*}"; done)
 	echo "### Peak memory"
 	echo
 	echo "| bake | max RSS (GNU time) |"
