@@ -462,8 +462,8 @@ if [ -n "$PARTIAL" ]; then
 	{
 		echo "## bake ao (partial run)"
 		echo
-		echo "A partial run of the bake section (\`BENCH_BAKE_PEERS=\"$PEERS_ONLY\" BENCH_BAKE_HONESTY=\"$HONESTY_ONLY\""
-		echo "sh tests/bench/run.sh build OUT.md bake\`) for a machine other agents share, on commit"
+		echo "A partial run of the bake section (\`${PEERS_ONLY:+BENCH_BAKE_PEERS=\"$PEERS_ONLY\" }${HONESTY_ONLY:+BENCH_BAKE_HONESTY=\"$HONESTY_ONLY\" }sh"
+		echo "tests/bench/run.sh build OUT.md bake\`) for a machine other agents share, on commit"
 		echo "$(git -C "$BENCH_ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown). Load average (1, 5, 15 min): $peers_load0 at the start, $(cut -d' ' -f1-3 /proc/loadavg | sed 's/ /, /g') at the end."
 		if [ -n "$PEERS_ONLY" ]; then
 			echo
