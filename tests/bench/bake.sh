@@ -443,8 +443,8 @@ if [ -n "$PARTIAL" ]; then
 	for entry in $MESHES; do
 		case " $HONESTY_ONLY " in *" ${entry%%:*} "*) honesty_run "${entry%%:*}" "$LIGHTABLE_TEST_DATA/${entry#*:}" ;; esac
 	done
-	[ -z "$HONESTY_ONLY" ] || bench_cmd "build/lightable bake ao M -o refSEED.exr --type float --res $MESH_RES --samples $HON_REF_SAMPLES --distance $DIST --falloff none --seed SEED    # SEED 1 and 2; M: $HONESTY_ONLY" &&
-		bench_cmd "build/bench/ao_honesty M --ref ref1.exr --ref ref2.exr --res $MESH_RES --distance $DIST --samples S    # S in 16 64 256; and --samples $HON_BUDGET --error E, E in 0.02 0.01"
+	[ -z "$HONESTY_ONLY" ] || { bench_cmd "build/lightable bake ao M -o refSEED.exr --type float --res $MESH_RES --samples $HON_REF_SAMPLES --distance $DIST --falloff none --seed SEED    # SEED 1 and 2; M: $HONESTY_ONLY"
+		bench_cmd "build/bench/ao_honesty M --ref ref1.exr --ref ref2.exr --res $MESH_RES --distance $DIST --samples S    # S in 16 64 256; and --samples $HON_BUDGET --error E, E in 0.02 0.01"; }
 	for entry in $MESHES; do
 		[ -n "$PEERS_ONLY" ] || break
 		key=${entry%%:*}
