@@ -5,7 +5,10 @@
 # map for each with LIGHTABLE and prints each bake's summary line (size,
 # rays per texel, time, Mrays/s, estimated noise), and the warnings a bake
 # gave.  The helmet is baked three times: whole (its two materials overlap in
-# UV space, which the bake reports) and one map per material.
+# UV space, which the bake reports) and one map per material.  Then the
+# other two jobs on the bust: an asset names its baked AO map, `check`
+# checks it and `render` draws the bust in sun and in shadow with that AO,
+# and with the sun swept round it (a page with a slider).
 # Exits non-zero when a step fails.
 if [ $# -ne 3 ]; then
 	echo "usage: sh samples/demo.sh LIGHTABLE GEN OUTDIR" >&2
@@ -48,3 +51,33 @@ bake helmet.obj helmet_shell_ao.png --material shell
 bake helmet.obj helmet_lining_ao.png --material lining
 [ "$failed" = 0 ] || exit 1
 echo "maps in $out/: *_ao.png (16-bit linear), bust_ao.exr (float)"
+
+# run NAME CMD...: one check or render and its last line; its log on failure
+# (check's exit 1, findings, is not a failure of the demo)
+run() {
+	name=$1
+	shift
+	"$@" >"$out/$name.log" 2>&1
+	rc=$?
+	tail -n 1 "$out/$name.log"
+	if [ "$rc" -gt 1 ] || { [ "$rc" -ne 0 ] && [ "$name" != check ]; }; then
+		echo "FAILED (exit $rc): $*"
+		sed 's/^/    /' "$out/$name.log"
+		failed=1
+	fi
+}
+cat >"$out/bust.asset" <<EOF
+; the bust and the AO map baked above (docs/check.md, "Assets")
+[asset]
+mesh = bust.obj
+
+[material skin]
+role = skin
+ao = bust_ao.png
+EOF
+run check "$lightable" check "$out/bust.asset"
+run render "$lightable" render "$out/bust.asset" -o "$out/bust.png"
+run sweep "$lightable" render "$out/bust.asset" --sweep 8 --size 384x384 --html "$out/bust_sweep.html" \
+	-o "$out/bust_sweep.png"
+[ "$failed" = 0 ] || exit 1
+echo "pictures in $out/: bust.png (sun | shadow), bust_sweep.png and bust_sweep.html (the sun moving)"
