@@ -45,8 +45,8 @@ DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
 DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-commit
 DEPS_BENCH = $(DEPS_TEST) blender time
 
-PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float 2>/dev/null)
-PKG_LIBS   := $(shell pkg-config --libs OpenImageIO OpenColorIO inih libcjson kissfft-float 2>/dev/null)
+PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
+PKG_LIBS   := $(shell pkg-config --libs OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
 
 # One header per -dev package: a missing package is named before anything
 # compiles, not left to a missing-header error (make deps installs them).

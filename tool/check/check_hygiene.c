@@ -124,18 +124,28 @@ static int check_storage(struct map_state *s, struct error *err)
 	return 0;
 }
 
-static int check_values(struct map_state *s, struct error *err)
+/* The alpha channel's range, over the bytes of an 8-bit map (never NaN) or the floats of others. */
+static void alpha_range(struct map_state *s, int a, float *amin, float *amax, size_t *nonfinite,
+			struct bbox *box)
 {
-	const struct rule_values *v = s->in->rules;
-	size_t i, n = (size_t)s->w * (size_t)s->h, nonfinite = 0;
-	int c = s->tex.img.channels, k;
-	int a = s->in->channel < 0 && s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < c
-		? s->tex.info.alpha_channel : -1;
-	float amin = INFINITY, amax = -INFINITY;
-	struct bbox box;
-	struct finding *f;
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+	int c = texture_channels(&s->tex), k;
 
-	bbox_init(&box);
+	if (s->tex.raw.data) {
+		unsigned lo = 255, hi = 0;
+
+		for (i = 0; a >= 0 && i < n; i++) {
+			unsigned v = s->tex.raw.data[i * (size_t)c + (size_t)a];
+
+			lo = v < lo ? v : lo;
+			hi = v > hi ? v : hi;
+		}
+		if (a >= 0) {	/* the floats these bytes decode to (io/texture.h) */
+			*amin = (float)lo * (1.0f / 255.0f);
+			*amax = (float)hi * (1.0f / 255.0f);
+		}
+		return;
+	}
 	for (i = 0; i < n; i++) {
 		const float *p = s->tex.img.data + i * (size_t)c;
 		int bad = 0;
@@ -143,15 +153,30 @@ static int check_values(struct map_state *s, struct error *err)
 		for (k = 0; k < c; k++)
 			bad |= !isfinite(p[k]);
 		if (bad) {
-			nonfinite++;
-			bbox_add(&box, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w));
+			++*nonfinite;
+			bbox_add(box, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w));
 			check_heat(s, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w), 1.0f);
 		}
 		if (a >= 0 && isfinite(p[a])) {
-			amin = p[a] < amin ? p[a] : amin;
-			amax = p[a] > amax ? p[a] : amax;
+			*amin = p[a] < *amin ? p[a] : *amin;
+			*amax = p[a] > *amax ? p[a] : *amax;
 		}
 	}
+}
+
+static int check_values(struct map_state *s, struct error *err)
+{
+	const struct rule_values *v = s->in->rules;
+	size_t n = (size_t)s->w * (size_t)s->h, nonfinite = 0;
+	int c = texture_channels(&s->tex);
+	int a = s->in->channel < 0 && s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < c
+		? s->tex.info.alpha_channel : -1;
+	float amin = INFINITY, amax = -INFINITY;
+	struct bbox box;
+	struct finding *f;
+
+	bbox_init(&box);
+	alpha_range(s, a, &amin, &amax, &nonfinite, &box);
 	if (nonfinite && rule_get(v, P_HYGIENE_NONFINITE) > 0) {
 		f = check_report(s, "hygiene.nonfinite", P_HYGIENE_NONFINITE, (double)nonfinite, 0, err,
 				 "%zu texel%s NaN or Inf (%.4f%% of the map)", nonfinite,

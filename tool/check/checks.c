@@ -547,10 +547,10 @@ static int read_map(struct map_state *s, struct error *err)
 	char origin[200];
 
 	texture_request_of(s, &req, origin, sizeof(origin));
-	if (texture_read(&req, &s->tex, err))
+	if (texture_read_stored(&req, &s->tex, err))	/* an 8-bit map stays bytes until decode() */
 		return -1;
-	s->w = s->tex.img.width;
-	s->h = s->tex.img.height;
+	s->w = texture_width(&s->tex);
+	s->h = texture_height(&s->tex);
 	s->out->width = s->w;
 	s->out->height = s->h;
 	s->out->channels = s->tex.info.channels;

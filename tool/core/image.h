@@ -31,7 +31,13 @@ struct image {
 	float *data;		/* width * height * channels floats */
 };
 
-/* Allocates a zeroed image; refuses sizes whose byte count overflows. */
+/*
+ * A pixel buffer of 'bytes', zeroed when asked; free() releases it.  One
+ * of 2 MiB or more is aligned to 2 MiB and asks for transparent huge
+ * pages (image.c says why).  NULL when out of memory.
+ */
+void *image_buffer_alloc(size_t bytes, int zeroed);
+/* Allocates a zeroed image (image_buffer_alloc); refuses sizes whose byte count overflows. */
 int image_alloc(struct image *img, int width, int height, int channels,
 		struct error *err);
 void image_release(struct image *img);	/* frees data; NULL-safe, idempotent */

@@ -47,6 +47,22 @@ int image_read_info(const char *path, const struct image_read_options *opt,
 int image_read(const char *path, const struct image_read_options *opt,
 	       struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
 
+/* An 8-bit file's samples as stored: interleaved bytes, row 0 on top. */
+struct image_u8 {
+	int width, height, channels;
+	unsigned char *data;
+};
+
+/*
+ * The same read, without OpenImageIO's conversion to float for a file
+ * of 8-bit unsigned samples: those land in img8 as stored (img stays
+ * empty); any other file is read into img as image_read() reads it.  Both
+ * are overwritten (pass fresh or released ones) and empty on failure.
+ */
+int image_read_8bit(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+		    struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
+void image_u8_release(struct image_u8 *img) LT_NOEXCEPT;	/* NULL-safe, idempotent */
+
 struct image_meta {
 	const char *name;	/* e.g. "lightable:samples" or "ImageDescription" */
 	const char *value;

@@ -91,6 +91,7 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "image_io.h"
 #include "shim.hh"
@@ -165,50 +166,25 @@ struct png_layout {
 	std::string problem;	/* why not complete */
 };
 
-/*
- * CRC-32 of PNG chunks (PNG spec, 5.5 "CRC algorithm"): the reflected
- * polynomial 0xEDB88320, register preset to all ones and inverted at the end.
- */
-std::array<uint32_t, 256> crc_table()
-{
-	std::array<uint32_t, 256> table;
-
-	for (uint32_t k = 0; k < 256; k++) {
-		uint32_t c = k;
-
-		for (int b = 0; b < 8; b++)
-			c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-		table[k] = c;
-	}
-	return table;
-}
-
-uint32_t crc_update(uint32_t crc, const unsigned char *p, size_t n)
-{
-	static const std::array<uint32_t, 256> table = crc_table();	/* C++11: initialised once, thread-safe */
-
-	for (size_t i = 0; i < n; i++)
-		crc = table[(crc ^ p[i]) & 0xff] ^ (crc >> 8);
-	return crc;
-}
-
 /* The CRC of a chunk's type and data, read from f at its data. */
 bool chunk_crc_ok(FILE *f, const unsigned char type[4], uint32_t len)
 {
 	unsigned char buf[65536], stored[4];
-	uint32_t crc = crc_update(0xffffffffu, type, 4);
+	/* CRC-32 of the chunk's type and data (PNG spec, 5.5 "CRC algorithm"):
+	 * zlib's crc32(), the same polynomial and inversions */
+	uLong crc = crc32(crc32(0L, Z_NULL, 0), type, 4);
 
 	while (len > 0) {
 		size_t n = len < sizeof(buf) ? len : sizeof(buf);
 
 		if (fread(buf, 1, n, f) != n)
 			return false;
-		crc = crc_update(crc, buf, n);
+		crc = crc32(crc, buf, (uInt)n);
 		len -= (uint32_t)n;
 	}
 	if (fread(stored, 1, 4, f) != 4)
 		return false;
-	return (crc ^ 0xffffffffu) == be32(stored);
+	return (uint32_t)crc == be32(stored);
 }
 
 /* Walks the chunks of a PNG (no decoding); see the top of this file for why. */
@@ -319,7 +295,7 @@ void fill_info(const OIIO::ImageInput &in, const OIIO::ImageSpec &spec, const pn
  * limit (limit <= 0: none).
  */
 std::unique_ptr<OIIO::ImageInput> open_input(const char *path, long long limit,
-					     struct error *err)
+					     struct error *err, png_layout *scanned = nullptr)
 {
 	OIIO::ImageSpec config;
 
@@ -332,6 +308,8 @@ std::unique_ptr<OIIO::ImageInput> open_input(const char *path, long long limit,
 			error_set(err, ERR_FORMAT, "cannot read '%s': %s", path, png.problem.c_str());
 			return nullptr;
 		}
+		if (scanned)
+			*scanned = png;	/* the walk is the slow part of opening: done once */
 	}
 	OIIO::geterror();	/* drop any stale message of this thread */
 	config.attribute("oiio:UnassociatedAlpha", 1);
@@ -364,48 +342,69 @@ long long read_limit(const struct image_read_options *opt)
 int read_info_body(const char *path, const struct image_read_options *opt,
 		   struct image_info *info, struct error *err)
 {
-	/* image_io.h: the header alone is checked against a limit only when asked */
-	auto in = open_input(path, opt ? read_limit(opt) : 0, err);
 	png_layout png;
+	/* image_io.h: the header alone is checked against a limit only when asked */
+	auto in = open_input(path, opt ? read_limit(opt) : 0, err, &png);
 
 	if (!in)
 		return -1;
-	if (!strcmp(in->format_name(), "png"))
-		png = png_scan(path);
 	fill_info(*in, in->spec(), &png, info);
 	in->close();
 	return 0;
 }
 
+/*
+ * The whole first subimage: into img8 as stored when img8 is given and
+ * the file holds 8-bit unsigned samples (OpenImageIO's UINT8, no
+ * conversion at all), else into img as floats.
+ */
 int read_body(const char *path, const struct image_read_options *opt,
-	      struct image *img, struct image_info *info, struct error *err)
+	      struct image *img, struct image_u8 *img8, struct image_info *info, struct error *err)
 {
 	struct image_info local;
 	struct image out = { 0, 0, 0, nullptr };
-	auto in = open_input(path, read_limit(opt), err);
+	png_layout png;
+	auto in = open_input(path, read_limit(opt), err, &png);
 	int nch;
-	bool ok;
+	bool ok, as_u8;
 	std::string msg;
+	void *dst;
 
 	img->width = img->height = img->channels = 0;
 	img->data = nullptr;
+	if (img8)
+		memset(img8, 0, sizeof(*img8));
 	if (!in)
 		return -1;
 	const OIIO::ImageSpec spec = in->spec();
-	png_layout png;
-	if (!strcmp(in->format_name(), "png"))
-		png = png_scan(path);	/* complete: open_input() checked */
 	fill_info(*in, spec, &png, &local);
 	nch = spec.nchannels;
 	if (opt && opt->first_channels > 0 && opt->first_channels < nch)
 		nch = opt->first_channels;
-	if (image_alloc(&out, spec.width, spec.height, nch, err))
-		return -1;
+	as_u8 = img8 && spec.format == OIIO::TypeDesc::UINT8;
+	if (as_u8) {
+		size_t bytes = (size_t)spec.width * (size_t)spec.height * (size_t)nch;
 
-	ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, out.data);
+		img8->data = (unsigned char *)image_buffer_alloc(bytes, 0);
+		if (!img8->data)
+			return error_set(err, ERR_NOMEM, "out of memory for a %dx%d image", spec.width,
+					 spec.height);
+		img8->width = spec.width;
+		img8->height = spec.height;
+		img8->channels = nch;
+		dst = img8->data;
+	} else {
+		if (image_alloc(&out, spec.width, spec.height, nch, err))
+			return -1;
+		dst = out.data;
+	}
+
+	ok = in->read_image(0, 0, 0, nch, as_u8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT, dst);
 	msg = in->geterror();
 	if (!ok || !msg.empty()) {
 		image_release(&out);
+		if (img8)
+			image_u8_release(img8);
 		msg = oiio_message(msg, "read failed");
 		return error_set(err, ERR_FORMAT, "cannot read '%s': %s", path, msg.c_str());
 	}
@@ -1187,7 +1186,22 @@ int image_read_info(const char *path, const struct image_read_options *opt,
 int image_read(const char *path, const struct image_read_options *opt,
 	       struct image *img, struct image_info *info, struct error *err) noexcept
 {
-	return shim_guard(err, path, [&] { return read_body(path, opt, img, info, err); });
+	return shim_guard(err, path, [&] { return read_body(path, opt, img, nullptr, info, err); });
+}
+
+int image_read_8bit(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+		    struct image *img, struct image_info *info, struct error *err) noexcept
+{
+	return shim_guard(err, path, [&] { return read_body(path, opt, img, img8, info, err); });
+}
+
+void image_u8_release(struct image_u8 *img) noexcept
+{
+	if (!img)
+		return;
+	free(img->data);
+	img->data = nullptr;
+	img->width = img->height = img->channels = 0;
 }
 
 int image_write(const char *path, const struct image *img,

@@ -10,26 +10,93 @@ static const char *shown(const struct texture_request *req)
 	return req->display ? req->display : req->path;
 }
 
-/* Keeps one channel of a packed map. */
+int texture_width(const struct texture *tex)
+{
+	return tex->raw.data ? tex->raw.width : tex->img.width;
+}
+
+int texture_height(const struct texture *tex)
+{
+	return tex->raw.data ? tex->raw.height : tex->img.height;
+}
+
+int texture_channels(const struct texture *tex)
+{
+	return tex->raw.data ? tex->raw.channels : tex->img.channels;
+}
+
+/* Keeps one channel of a packed map (bytes or floats, whichever it holds). */
 static int pick_channel(const struct texture_request *req, struct texture *tex, struct error *err)
 {
-	struct image one = { 0 };
-	size_t i, n = (size_t)tex->img.width * (size_t)tex->img.height;
-	int c = req->channel;
+	size_t i, n = (size_t)texture_width(tex) * (size_t)texture_height(tex);
+	int c = req->channel, nc = texture_channels(tex);
 
 	if (c < 0)
 		return 0;
-	if (c >= tex->img.channels)
+	if (c >= nc)
 		return error_set(err, ERR_FORMAT, "'%s' has %d channel%s, no '%c' channel to use",
-				 shown(req), tex->img.channels, tex->img.channels == 1 ? "" : "s",
-				 "rgba"[c & 3]);
-	if (image_alloc(&one, tex->img.width, tex->img.height, 1, err))
-		return -1;
-	for (i = 0; i < n; i++)
-		one.data[i] = tex->img.data[i * (size_t)tex->img.channels + (size_t)c];
-	image_release(&tex->img);
-	tex->img = one;
+				 shown(req), nc, nc == 1 ? "" : "s", "rgba"[c & 3]);
+	if (tex->raw.data) {
+		/* forward copy in place: texel i's byte lands at i, never past what is still to be read */
+		for (i = 0; i < n; i++)
+			tex->raw.data[i] = tex->raw.data[i * (size_t)nc + (size_t)c];
+		tex->raw.channels = 1;
+	} else {
+		struct image one = { 0 };
+
+		if (image_alloc(&one, tex->img.width, tex->img.height, 1, err))
+			return -1;
+		for (i = 0; i < n; i++)
+			one.data[i] = tex->img.data[i * (size_t)nc + (size_t)c];
+		image_release(&tex->img);
+		tex->img = one;
+	}
 	tex->info.alpha_channel = -1;
+	return 0;
+}
+
+/* 1/255 as OpenImageIO scales an 8-bit sample to float: k * (1.0f / 255.0f) (test_texture compares). */
+static void unorm8_table(float table[256])
+{
+	int k;
+
+	for (k = 0; k < 256; k++)
+		table[k] = (float)k * (1.0f / 255.0f);
+}
+
+/*
+ * The bytes to floats in one pass, channel ch < ntab through tables[ch],
+ * the others through the plain k / 255 table; frees the bytes.
+ */
+static int expand_raw(struct texture *tex, const float (*tables)[256], int ntab, const char *display,
+		      struct error *err)
+{
+	struct image_u8 *r = &tex->raw;
+	float plain[256];
+	const float *t[64];
+	size_t i, n = (size_t)r->width * (size_t)r->height;
+	int c = r->channels, ch;
+
+	if (image_alloc(&tex->img, r->width, r->height, c, err))
+		return error_set(err, ERR_NOMEM, "'%s': out of memory", display);
+	unorm8_table(plain);
+	for (ch = 0; ch < c && ch < 64; ch++)
+		t[ch] = ch < ntab ? tables[ch] : plain;
+	if (c == 3) {	/* the common case, unrolled */
+		for (i = 0; i < n; i++) {
+			const unsigned char *p = r->data + 3 * i;
+			float *q = tex->img.data + 3 * i;
+
+			q[0] = t[0][p[0]];
+			q[1] = t[1][p[1]];
+			q[2] = t[2][p[2]];
+		}
+	} else {
+		for (i = 0; i < n; i++)
+			for (ch = 0; ch < c; ch++)
+				tex->img.data[i * (size_t)c + (size_t)ch] = t[ch][r->data[i * (size_t)c + (size_t)ch]];
+	}
+	image_u8_release(r);
 	return 0;
 }
 
@@ -47,30 +114,41 @@ static int check_packing(const struct texture_request *req, const struct texture
 		map_packing_default(req->role, &def);
 		p = &def;
 	}
-	if (tex->img.channels >= p->nchannels)
+	if (texture_channels(tex) >= p->nchannels)
 		return 0;
 	map_packing_format(p, layout, sizeof(layout));
 	return error_set(err, ERR_FORMAT, "'%s': a packed %s map needs %d channels (%s, %s), the file has %d",
 			 shown(req), map_role_name(req->role), p->nchannels, layout,
 			 req->packing_from ? req->packing_from : "the default packing",
-			 tex->img.channels);
+			 texture_channels(tex));
 }
 
-int texture_read(const struct texture_request *req, struct texture *tex, struct error *err)
+int texture_read_stored(const struct texture_request *req, struct texture *tex, struct error *err)
 {
 	struct image_read_options opt = { 0 };
 
 	memset(tex, 0, sizeof(*tex));
 	opt.max_pixels = req->max_pixels;
-	if (image_read_info(req->path, &opt, &tex->info, err) ||
-	    image_read(req->path, &opt, &tex->img, &tex->info, err) ||
+	/* one open: image_read_8bit checks the limit on the header before allocating */
+	if (image_read_8bit(req->path, &opt, &tex->raw, &tex->img, &tex->info, err) ||
 	    check_packing(req, tex, err) || pick_channel(req, tex, err)) {
 		texture_release(tex);
 		return -1;
 	}
-	if (req->min_channels && tex->img.channels < req->min_channels) {
+	if (req->min_channels && texture_channels(tex) < req->min_channels) {
 		error_set(err, ERR_FORMAT, "'%s': a %s map needs %d channels, the file has %d",
-			  shown(req), map_role_name(req->role), req->min_channels, tex->img.channels);
+			  shown(req), map_role_name(req->role), req->min_channels, texture_channels(tex));
+		texture_release(tex);
+		return -1;
+	}
+	return 0;
+}
+
+int texture_read(const struct texture_request *req, struct texture *tex, struct error *err)
+{
+	if (texture_read_stored(req, tex, err))
+		return -1;
+	if (tex->raw.data && expand_raw(tex, NULL, 0, shown(req), err)) {
 		texture_release(tex);
 		return -1;
 	}
@@ -134,23 +212,18 @@ static int decode_space(const struct color_config *cfg, const struct texture_req
  * spent most of the check's own time in powf).  Grey ramps give the
  * tables; a ramp with its channels shifted against each other must read
  * the same through them, else the conversion mixes channels (a matrix, a
- * 3D LUT) and *done stays 0: every texel then goes through OpenColorIO.
- * The probe values are OpenImageIO's own (k * (1/255), as image_read
- * stores an 8-bit sample), so the tables give exactly what converting
- * the texels would; a texel off that grid is converted alone.
+ * 3D LUT): *separable is then 0 and every texel goes through OpenColorIO.
+ * The probe values are the floats the bytes stand for (unorm8_table), so
+ * the tables give exactly what converting the texels would.
  */
-static int decode_8bit(const struct color_config *cfg, struct texture *tex, const char *linear,
-		       int *done, struct error *err)
+static int tables_8bit(const struct color_config *cfg, const struct texture *tex, const char *linear,
+		       float lut[3][256], int *separable, struct error *err)
 {
-	float grid[256], probe[2 * 256 * 3], lut[3][256];
-	size_t i, n = (size_t)tex->img.width * (size_t)tex->img.height;
-	int c = tex->img.channels, nc = c >= 3 ? 3 : 1, k, ch;
+	float grid[256], probe[2 * 256 * 3];
+	int nc = texture_channels(tex) >= 3 ? 3 : 1, k, ch;
 
-	*done = 0;
-	if (tex->info.file_type != PIXEL_U8)
-		return 0;
-	for (k = 0; k < 256; k++)
-		grid[k] = (float)k * (1.0f / 255.0f);
+	*separable = 0;
+	unorm8_table(grid);
 	for (k = 0; k < 256; k++) {
 		float *g = probe + 3 * k, *m = probe + 3 * (256 + k);
 
@@ -172,53 +245,44 @@ static int decode_8bit(const struct color_config *cfg, struct texture *tex, cons
 		if (nc == 1)	/* grey, as color_convert does it: R = G = B, then the mean */
 			lut[0][k] = (g[0] + g[1] + g[2]) / 3.0f;
 	}
-	for (i = 0; i < n; i++) {
-		float *p = tex->img.data + i * (size_t)c;
-		int idx[3];
-
-		for (ch = 0; ch < nc; ch++) {
-			float v = p[ch];
-
-			if (!(v >= 0.0f && v <= 1.0f))
-				break;
-			idx[ch] = (int)(v * 255.0f + 0.5f);
-			if (grid[idx[ch]] != v)
-				break;
-		}
-		if (ch < nc) {
-			if (color_convert(cfg, tex->space, linear, p, 1, c, err))
-				return -1;
-			continue;
-		}
-		for (ch = 0; ch < nc; ch++)
-			p[ch] = lut[ch][idx[ch]];
-	}
-	*done = 1;
+	*separable = 1;
 	return 0;
+}
+
+/* A float image's texels through OpenColorIO, whole. */
+static int convert_floats(const struct color_config *cfg, struct texture *tex, const char *linear,
+			  struct error *err)
+{
+	size_t n = (size_t)tex->img.width * (size_t)tex->img.height;
+
+	return color_convert(cfg, tex->space, linear, tex->img.data, n, tex->img.channels, err);
 }
 
 int texture_decode(const struct color_config *cfg, const struct texture_request *req,
 		   struct texture *tex, struct error *err)
 {
 	const char *linear = color_linear_space(cfg);
-	size_t n = (size_t)tex->img.width * (size_t)tex->img.height;
-	int done = 0;
+	float lut[3][256];
+	int separable = 0;
 
 	if (decode_space(cfg, req, tex, err))
 		return -1;
-	if (!tex->is_color || !strcmp(tex->space, linear))
-		return 0;
-	if (decode_8bit(cfg, tex, linear, &done, err))
+	if (!tex->is_color || !strcmp(tex->space, linear))	/* as stored */
+		return tex->raw.data ? expand_raw(tex, NULL, 0, shown(req), err) : 0;
+	if (!tex->raw.data)
+		return convert_floats(cfg, tex, linear, err);
+	if (tables_8bit(cfg, tex, linear, lut, &separable, err))
 		return -1;
-	if (!done && color_convert(cfg, tex->space, linear, tex->img.data, n, tex->img.channels, err))
-		return -1;
-	return 0;
+	if (separable)
+		return expand_raw(tex, (const float (*)[256])lut, texture_channels(tex) >= 3 ? 3 : 1,
+				  shown(req), err);
+	return expand_raw(tex, NULL, 0, shown(req), err) || convert_floats(cfg, tex, linear, err);
 }
 
 int texture_load(const struct color_config *cfg, const struct texture_request *req,
 		 struct texture *tex, struct error *err)
 {
-	if (texture_read(req, tex, err))
+	if (texture_read_stored(req, tex, err))
 		return -1;
 	if (texture_decode(cfg, req, tex, err)) {
 		texture_release(tex);
@@ -265,6 +329,8 @@ cleanup:
 
 void texture_release(struct texture *tex)
 {
-	if (tex)
-		image_release(&tex->img);
+	if (!tex)
+		return;
+	image_release(&tex->img);
+	image_u8_release(&tex->raw);
 }

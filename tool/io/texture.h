@@ -5,6 +5,9 @@
  *
  *   texture_read()     the file (limit checked before allocating), one
  *                      channel picked for a packed map; values as stored
+ *   texture_read_stored()  the same, but an 8-bit file stays bytes
+ *                      (tex.raw) until texture_decode() turns them to
+ *                      floats in the same pass as the colour tables
  *   texture_decode()   colour roles to scene-linear through OpenColorIO;
  *                      data roles stay as stored
  *   texture_resample() to another size (the separable resampler)
@@ -16,9 +19,14 @@
  * space says so; a packed role (orm) never is: its channels are separate
  * data (roughness, metalness, occlusion), whatever a tag or --colorspace
  * says.  A packed map must have the channels its packing uses (default
- * R G B: occlusion, roughness, metallic), checked before any pick.  8-bit files with a separable conversion (sRGB, gamma
- * curves) decode through 256-entry tables OpenColorIO fills, exactly what
- * converting each texel would give.
+ * R G B: occlusion, roughness, metallic), checked before any pick.
+ *
+ * 8-bit files are read as bytes, never through OpenImageIO's conversion
+ * to float (a quarter of a PNG decode's time, docs/benchmarks.md); a
+ * byte k becomes k * (1/255), what that conversion gives (test_texture).
+ * With a separable conversion (sRGB, gamma curves) the bytes decode
+ * through 256-entry tables OpenColorIO fills, exactly what converting
+ * each texel would give, in one pass from the bytes.
  *
  * Errors name req->display (the user's path) and, for a forced space,
  * where it was forced.
@@ -49,6 +57,7 @@ struct texture_request {
 
 struct texture {
 	struct image img;		/* linear for colour maps, as stored for data maps */
+	struct image_u8 raw;		/* texture_read_stored() of an 8-bit file: its bytes, img empty until decoded */
 	struct image_info info;		/* the file's header (alpha_channel -1 after a channel pick) */
 	int is_color;			/* decoded (or to be decoded) through OpenColorIO */
 	char space[64];			/* the space decoded from; "raw" for data */
@@ -56,9 +65,14 @@ struct texture {
 };
 
 int texture_read(const struct texture_request *req, struct texture *tex, struct error *err);
+int texture_read_stored(const struct texture_request *req, struct texture *tex, struct error *err);
+/* The map's size and channels, whether it is still bytes (raw) or floats (img). */
+int texture_width(const struct texture *tex);
+int texture_height(const struct texture *tex);
+int texture_channels(const struct texture *tex);
 int texture_decode(const struct color_config *cfg, const struct texture_request *req,
 		   struct texture *tex, struct error *err);
-/* texture_read then texture_decode. */
+/* texture_read_stored then texture_decode. */
 int texture_load(const struct color_config *cfg, const struct texture_request *req,
 		 struct texture *tex, struct error *err);
 /* Resamples every channel to w x h (bilinear, or the area filter when shrinking). */
