@@ -18,6 +18,7 @@ int check_darkness(struct map_state *s, struct error *err)
 	double level = rule_get(s->in->rules, P_DARKNESS_LEVEL);
 	double limit = rule_get(s->in->rules, P_DARKNESS_MAX_FRACTION);
 	size_t i, n = (size_t)s->w * (size_t)s->h, dark = 0, counted = 0;
+	int x, y;
 	struct finding *f;
 
 	if (!s->tex.is_color || !s->lum || isnan(level))
@@ -40,9 +41,10 @@ int check_darkness(struct map_state *s, struct error *err)
 			 100.0 * m->dark_fraction, level, 100.0 * limit, 0.315 / level);
 	if (!f)
 		return err->code ? -1 : 0;
-	for (i = 0; i < n; i++)
-		if (is_dark(s, i, &level))
-			check_heat(s, (int)(i % (size_t)s->w), (int)(i / (size_t)s->w), 1.0f);
+	for (y = 0, i = 0; y < s->h; y++)	/* row by row: no division per texel */
+		for (x = 0; x < s->w; x++, i++)
+			if (is_dark(s, i, &level))
+				check_heat(s, x, y, 1.0f);
 	check_regions(s, f, is_dark, &level, err);
 	return err->code ? -1 : 0;
 }

@@ -75,8 +75,8 @@ void check_heat(struct map_state *s, int x, int y, float weight)
 		return;
 	if (s->flagged && weight > 0)
 		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
-	tx = (int)((long long)x * s->tw / s->w);
-	ty = (int)((long long)y * s->th / s->h);
+	tx = s->thumb_x[x];
+	ty = s->thumb_y[y];
 	s->heat[(size_t)ty * (size_t)s->tw + (size_t)tx] += weight;
 }
 
@@ -134,15 +134,31 @@ static int compare_regions(const void *a, const void *b)
 	return x->texels < y->texels ? 1 : x->texels > y->texels ? -1 : 0;
 }
 
+/* The texels that matter inside box b. */
+static size_t counted_in(const struct map_state *s, int x0, int y0, int x1, int y1)
+{
+	size_t counted = 0;
+	int x, y;
+
+	for (y = y0; y <= y1; y++) {
+		const uint8_t *row = s->mask + (size_t)y * (size_t)s->w;
+
+		for (x = x0; x <= x1; x++)
+			counted += row[x] != 0;
+	}
+	return counted;
+}
+
 void check_regions(struct map_state *s, struct finding *f,
 		   int (*marked)(const struct map_state *s, size_t i, const void *ctx), const void *ctx,
 		   struct error *err)
 {
 	int side = s->w > s->h ? s->w : s->h, cs = (side + REGION_CELLS - 1) / REGION_CELLS;
-	int gw, gh, ncells, nlabels = 0, i, k;
-	size_t t, n = (size_t)s->w * (size_t)s->h, all_marked = 0, in_box = 0;
+	int gw, gh, ncells, nlabels = 0, i, k, x, y;
+	size_t n = (size_t)s->w * (size_t)s->h, all_marked = 0, in_box;
 	struct cell *cells;
-	int *stack;
+	int *stack, *cell_x = NULL;
+	uint8_t *hit = NULL;
 	struct finding_region *found;
 	struct bbox box;
 
@@ -155,33 +171,39 @@ void check_regions(struct map_state *s, struct finding *f,
 	cells = calloc((size_t)ncells, sizeof(*cells));
 	stack = malloc((size_t)ncells * sizeof(*stack));
 	found = calloc((size_t)ncells, sizeof(*found));
-	if (!cells || !stack || !found) {
+	hit = malloc(n);	/* marked() once per texel: it is the caller's test, maybe not cheap */
+	cell_x = malloc((size_t)s->w * sizeof(*cell_x));
+	if (!cells || !stack || !found || !hit || !cell_x) {
 		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 		goto cleanup;
 	}
+	for (x = 0; x < s->w; x++)
+		cell_x[x] = x / cs;
 	bbox_init(&box);
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-		struct cell *c = &cells[(y / cs) * gw + x / cs];
+	for (y = 0; y < s->h; y++) {
+		struct cell *crow = &cells[(y / cs) * gw];
+		size_t t = (size_t)y * (size_t)s->w;
 
-		if (!s->mask[t])
-			continue;
-		c->counted++;
-		if (marked(s, t, ctx)) {
-			c->marked++;
-			all_marked++;
-			bbox_add(&box, x, y);
+		for (x = 0; x < s->w; x++, t++) {
+			struct cell *c = &crow[cell_x[x]];
+
+			hit[t] = 0;
+			if (!s->mask[t])
+				continue;
+			c->counted++;
+			if (marked(s, t, ctx)) {
+				hit[t] = 1;
+				c->marked++;
+				all_marked++;
+				bbox_add(&box, x, y);
+			}
 		}
 	}
 	if (!all_marked)
 		goto cleanup;
 	check_region(f, &box);
 	f->region_texels = all_marked;
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-
-		in_box += s->mask[t] && x >= box.x0 && x <= box.x1 && y >= box.y0 && y <= box.y1;
-	}
+	in_box = counted_in(s, box.x0, box.y0, box.x1, box.y1);
 	f->region_fraction = in_box ? (double)all_marked / (double)in_box : NAN;
 	for (i = 0; i < ncells; i++)
 		cells[i].label = cells[i].counted && 2 * cells[i].marked >= cells[i].counted ? -1 : -2;
@@ -192,31 +214,30 @@ void check_regions(struct map_state *s, struct finding *f,
 		found[k].x0 = found[k].y0 = 1 << 30;
 		found[k].x1 = found[k].y1 = -1;
 	}
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-		int label = cells[(y / cs) * gw + x / cs].label;
-		struct finding_region *r;
+	for (y = box.y0; nlabels && y <= box.y1; y++) {	/* every marked texel is inside the box */
+		const struct cell *crow = &cells[(y / cs) * gw];
+		size_t t = (size_t)y * (size_t)s->w + (size_t)box.x0;
 
-		if (label < 0 || !s->mask[t] || !marked(s, t, ctx))
-			continue;
-		r = &found[label];
-		r->texels++;
-		r->x0 = x < r->x0 ? x : r->x0;
-		r->y0 = y < r->y0 ? y : r->y0;
-		r->x1 = x > r->x1 ? x : r->x1;
-		r->y1 = y > r->y1 ? y : r->y1;
+		for (x = box.x0; x <= box.x1; x++, t++) {
+			int label = crow[cell_x[x]].label;
+			struct finding_region *r;
+
+			if (label < 0 || !hit[t])
+				continue;
+			r = &found[label];
+			r->texels++;
+			r->x0 = x < r->x0 ? x : r->x0;
+			r->y0 = y < r->y0 ? y : r->y0;
+			r->x1 = x > r->x1 ? x : r->x1;
+			r->y1 = y > r->y1 ? y : r->y1;
+		}
 	}
 	qsort(found, (size_t)nlabels, sizeof(*found), compare_regions);
 	f->nregions = nlabels < FINDING_REGIONS_MAX ? nlabels : FINDING_REGIONS_MAX;
 	for (k = 0; k < f->nregions; k++) {
 		struct finding_region *r = &found[k];
-		size_t counted = 0;
+		size_t counted = counted_in(s, r->x0, r->y0, r->x1, r->y1);
 
-		for (t = 0; t < n; t++) {
-			int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-
-			counted += s->mask[t] && x >= r->x0 && x <= r->x1 && y >= r->y0 && y <= r->y1;
-		}
 		r->fraction = counted ? (double)r->texels / (double)counted : NAN;
 		f->regions[k] = *r;
 		f->regions_share += (double)r->texels / (double)all_marked;
@@ -225,6 +246,8 @@ cleanup:
 	free(cells);
 	free(stack);
 	free(found);
+	free(hit);
+	free(cell_x);
 }
 
 /* ---- decoding ------------------------------------------------------- */
@@ -468,11 +491,11 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 	if (!count)
 		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 	for (y = 0; y < s->h; y++) {
-		int ty = (int)((long long)y * s->th / s->h);
+		int ty = s->thumb_y[y];
+		const float *p = image_at(&s->tex.img, 0, y);
 
-		for (x = 0; x < s->w; x++) {
-			int tx = (int)((long long)x * s->tw / s->w);
-			const float *p = image_at(&s->tex.img, x, y);
+		for (x = 0; x < s->w; x++, p += c) {
+			int tx = s->thumb_x[x];
 			float *q = image_at(t, tx, ty);
 
 			for (k = 0; k < 3; k++) {
@@ -569,6 +592,9 @@ static void release_state(struct map_state *s)
 	free(s->coverage);
 	free(s->ao);
 	free(s->heat);
+	free(s->thumb_x);
+	free(s->thumb_y);
+	s->thumb_x = s->thumb_y = NULL;
 	s->lum = s->ao = s->heat = s->normals = NULL;
 	s->mask = s->coverage = s->albedo_mask = s->flagged = NULL;
 }
@@ -639,10 +665,16 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 		s.th = 1;
 	s.heat = calloc((size_t)s.tw * (size_t)s.th, sizeof(float));
 	s.flagged = calloc((size_t)s.w * (size_t)s.h, 1);
-	if (!s.heat || !s.flagged) {
+	s.thumb_x = malloc((size_t)s.w * sizeof(int));
+	s.thumb_y = malloc((size_t)s.h * sizeof(int));
+	if (!s.heat || !s.flagged || !s.thumb_x || !s.thumb_y) {
 		error_set(err, ERR_NOMEM, "'%s': out of memory", in->display);
 		goto cleanup;
 	}
+	for (i = 0; i < s.w; i++)	/* the thumbnail cell of a texel, once, not a division per texel */
+		s.thumb_x[i] = (int)((long long)i * s.tw / s.w);
+	for (i = 0; i < s.h; i++)
+		s.thumb_y[i] = (int)((long long)i * s.th / s.h);
 	if (check_hygiene(&s, err))
 		goto cleanup;
 	if (in->role == MAP_ROLE_NONE) {	/* not checked: hygiene only */

@@ -95,6 +95,7 @@ struct map_state {
 	float *normals;			/* decoded normal map, 3 * w * h, or NULL */
 	float *heat;			/* thumbnail-size sums of flagged texels */
 	int tw, th;			/* thumbnail size */
+	int *thumb_x, *thumb_y;		/* the thumbnail column of texel column x (w), row of row y (h) */
 };
 
 /* The checks, in report order. */
