@@ -67,19 +67,6 @@ struct finding *check_report(struct map_state *s, const char *name, enum rule_pa
 	return f;
 }
 
-void check_heat(struct map_state *s, int x, int y, float weight)
-{
-	int tx, ty;
-
-	if (!s->heat)
-		return;
-	if (s->flagged && weight > 0)
-		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
-	tx = s->thumb_x[x];
-	ty = s->thumb_y[y];
-	s->heat[(size_t)ty * (size_t)s->tw + (size_t)tx] += weight;
-}
-
 void check_region(struct finding *f, const struct bbox *b)
 {
 	if (!f || b->x0 > b->x1)
@@ -363,7 +350,7 @@ static int build_coverage(struct map_state *s, struct error *err)
 
 static int build_mask(struct map_state *s, struct error *err)
 {
-	size_t i, n = (size_t)s->w * (size_t)s->h;
+	size_t i, n = (size_t)s->w * (size_t)s->h, kept = 0;
 	int a = alpha_channel(s), c = s->tex.img.channels;
 
 	s->mask = malloc(n);
@@ -374,8 +361,11 @@ static int build_mask(struct map_state *s, struct error *err)
 	if (a >= 0 && s->tex.is_color)
 		for (i = 0; i < n && !s->alpha_used; i++)
 			s->alpha_used = s->tex.img.data[i * (size_t)c + (size_t)a] < 0.999f;
-	s->nmask = 0;
-	for (i = 0; i < n; i++) {
+	if (!s->alpha_used && !s->coverage) {
+		memset(s->mask, 1, n);
+		kept = n;
+	}
+	for (i = 0; kept < n && i < n; i++) {	/* kept, a local: the byte stores may alias s */
 		int keep = 1;
 
 		if (s->alpha_used)
@@ -383,8 +373,9 @@ static int build_mask(struct map_state *s, struct error *err)
 		if (s->coverage)
 			keep = keep && s->coverage[i];
 		s->mask[i] = (uint8_t)keep;
-		s->nmask += (size_t)keep;
+		kept += (size_t)keep;
 	}
+	s->nmask = kept;
 	if (s->nmask == 0) {
 		check_file_add_finding(s->out, "coverage", SEV_INFO, 0, 0,
 				       "no texel is opaque%s; every texel counted",
@@ -494,15 +485,21 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 		int ty = s->thumb_y[y];
 		const float *p = image_at(&s->tex.img, 0, y);
 
-		for (x = 0; x < s->w; x++, p += c) {
-			int tx = s->thumb_x[x];
+		for (x = 0; x < s->w;) {
+			int tx = s->thumb_x[x], x0 = x;
 			float *q = image_at(t, tx, ty);
+			/* the run of texels of this thumbnail pixel, summed in registers in
+			 * the same order as one q[k] += v per texel (the same floats) */
+			float sum[3] = { q[0], q[1], q[2] };
 
-			for (k = 0; k < 3; k++) {
-				float v = p[c >= 3 ? k : 0];
-				q[k] += isfinite(v) ? v : 0.0f;
-			}
-			count[(size_t)ty * (size_t)s->tw + (size_t)tx]++;
+			for (; x < s->w && s->thumb_x[x] == tx; x++, p += c)
+				for (k = 0; k < 3; k++) {
+					float v = p[c >= 3 ? k : 0];
+					sum[k] += isfinite(v) ? v : 0.0f;
+				}
+			for (k = 0; k < 3; k++)
+				q[k] = sum[k];
+			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
 		}
 	}
 	for (x = 0; x < s->tw * s->th; x++)

@@ -118,8 +118,15 @@ int check_enabled(const struct rule_values *v, const char *check);
 struct finding *check_report(struct map_state *s, const char *name, enum rule_param limit,
 			     double value, double threshold, struct error *err,
 			     const char *fmt, ...) __attribute__((format(printf, 7, 8)));
-/* Marks texel (x, y) in the heat map. */
-void check_heat(struct map_state *s, int x, int y, float weight);
+/* Marks texel (x, y) in the heat map (inline: the checks call it per texel). */
+static inline void check_heat(struct map_state *s, int x, int y, float weight)
+{
+	if (!s->heat)
+		return;
+	if (s->flagged && weight > 0)
+		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
+	s->heat[(size_t)s->thumb_y[y] * (size_t)s->tw + (size_t)s->thumb_x[x]] += weight;
+}
 /* A bounding box grown texel by texel; empty when x0 > x1. */
 struct bbox { int x0, y0, x1, y1; };
 static inline void bbox_init(struct bbox *b) { b->x0 = b->y0 = 1 << 30; b->x1 = b->y1 = -1; }
