@@ -3,9 +3,13 @@
  *
  * PATHs become the input list of io/inputs.h (images, .asset manifests,
  * meshes, folders), each file gets its roles and rules (io/rules.h), and
- * the files are checked in parallel (OpenMP, one map per thread); each
- * fills its own, pre-allocated entry of the run, so the report reads the
- * same for any --threads.  A file the tool cannot check is reported on
+ * the files are checked in parallel (OpenMP, one map per thread, the
+ * biggest first so no core idles at the end); each fills its own,
+ * pre-allocated entry of the run, so the report reads the same for any
+ * --threads.  A file whose key (check/cache.h: its content, its
+ * companions', the rules' values for it, the tool's build) has an entry
+ * in the cache takes the entry instead of a check, so an unchanged map
+ * costs a file read; --no-cache checks every file and writes nothing.  A file the tool cannot check is reported on
  * stderr and in the report and the others go on; the exit status says the
  * worst that happened: 0 clean (warnings allowed), 1 rules broken or
  * nothing checked at all, 3 a file could not be checked (2 bad command
@@ -18,6 +22,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include "check/cache.h"
 #include "check/checks.h"
 #include "cli/commands.h"
 #include "cli/options.h"
@@ -25,7 +32,9 @@
 #include "cli/reports.h"
 #include "cli/staged.h"
 #include "cli/staged_inputs.h"
+#include "core/build_id.h"
 #include "core/fsutil.h"
+#include "io/image_io.h"
 #include "io/inputs.h"
 
 enum report_format { FORMAT_TEXT, FORMAT_JSON, FORMAT_JUNIT };
@@ -36,7 +45,7 @@ struct check_args {
 	int nrules_paths;
 	const char **materials;		/* --material */
 	int nmaterials;
-	int no_default_rules, no_recurse;
+	int no_default_rules, no_recurse, no_cache;
 	enum report_format format;
 	int cast, staged, threads;
 	long long max_pixels;
@@ -63,12 +72,16 @@ struct check_ctx {
 	struct staged_list staged;
 	int staged_loaded;
 	struct job *jobs;
+	char cache_dir[4096];		/* "" = no cache */
+	char tool_id[512];		/* version, build id and libraries: part of every key */
+	unsigned char color_digest[CHECK_CACHE_DIGEST];	/* the colour config's content */
+	unsigned char (*mesh_digest)[CHECK_CACHE_DIGEST];	/* per inputs.assets[] with a mesh */
 };
 
 /* ---- options ---------------------------------------------------------- */
 
 enum { O_RULES = 256, O_NO_DEFAULT_RULES, O_FORMAT, O_HTML, O_CAST, O_RIG, O_STAGED, O_AO, O_MESH,
-       O_MATERIAL, O_NO_RECURSE, O_COLORSPACE, O_COLORCONFIG, O_MAX_PIXELS, O_THREADS };
+       O_MATERIAL, O_NO_RECURSE, O_COLORSPACE, O_COLORCONFIG, O_MAX_PIXELS, O_THREADS, O_NO_CACHE };
 
 static const struct cli_option check_options[] = {
 	{ "rules", 0, "FILE|DIR", O_RULES, "rules over the defaults: a file, or a directory of *.rules\n"
@@ -89,6 +102,8 @@ static const struct cli_option check_options[] = {
 	{ "colorconfig", 0, "FILE", O_COLORCONFIG, "OpenColorIO config (default: $OCIO, then the bundled one)" },
 	{ "max-pixels", 0, "N", O_MAX_PIXELS, "refuse images larger than N pixels, before reading them" },
 	{ "threads", 0, "N", O_THREADS, "files checked at once, 0 = all cores (default 0)" },
+	{ "no-cache", 0, NULL, O_NO_CACHE, "check every file again: neither read nor write the results\n"
+	  "kept in .git/lightable (or $XDG_CACHE_HOME/lightable)" },
 	{ "quiet", 'q', NULL, CLI_ID_QUIET, "print errors only, no summary" },
 	{ "verbose", 'v', NULL, CLI_ID_VERBOSE, "also print info findings, measurements and the cast table" },
 	CLI_OPT_HELP,
@@ -132,6 +147,7 @@ static int on_check_option(void *ctx, int id, const char *value)
 	case O_MESH: a->mesh_path = value; break;
 	case O_MATERIAL: a->materials[a->nmaterials++] = value; break;
 	case O_NO_RECURSE: a->no_recurse = 1; break;
+	case O_NO_CACHE: a->no_cache = 1; break;
 	case O_COLORSPACE: a->colorspace = value; break;
 	case O_COLORCONFIG: a->colorconfig = value; break;
 	case O_FORMAT:
@@ -246,13 +262,20 @@ static int load_setup(struct check_ctx *c, struct error *err)
 	return 0;
 }
 
-/* The staged files worth writing out: images, assets and meshes. */
+/*
+ * The staged files worth writing out: assets and meshes now (the inputs
+ * are read from them), images as their checks reach them (run_job), so
+ * extracting a blob overlaps with checking others, and a cached result
+ * needs no blob at all.
+ */
 static int staged_wanted(const char *path, void *ctx)
 {
 	enum input_kind k = input_kind_of(path);
 
 	(void)ctx;
-	return k == INPUT_IMAGE || k == INPUT_ASSET || k == INPUT_MESH;
+	if (k == INPUT_IMAGE)
+		return STAGED_DEFER;
+	return k == INPUT_ASSET || k == INPUT_MESH ? STAGED_WRITE : STAGED_SKIP;
 }
 
 /*
@@ -371,13 +394,15 @@ static void map_uv_scale(const struct input_set *set, const struct input_file *f
 	scale[1] = m->scale[1];
 }
 
-static void run_job(const struct check_ctx *c, int i, struct check_file *out, int threads)
+/*
+ * The check's input for file i, with the entry's names filled; 1 when
+ * there is nothing to check (a problem known before reading: out says it).
+ */
+static int input_of(const struct check_ctx *c, int i, struct check_file *out, struct check_input *in)
 {
 	const struct input_file *f = &c->inputs.files[i];
 	const struct job *j = &c->jobs[i];
 	const struct input_set *set = &c->inputs;
-	struct check_input in;
-	struct error err = ERROR_INIT;
 
 	snprintf(out->role, sizeof(out->role), "%s", j->role != MAP_ROLE_NONE ? map_role_name(j->role) : "");
 	snprintf(out->material_role, sizeof(out->material_role), "%s",
@@ -391,39 +416,283 @@ static void run_job(const struct check_ctx *c, int i, struct check_file *out, in
 	if (f->error.code) {
 		out->tool_error = exit_for(f->error.code);
 		snprintf(out->error, sizeof(out->error), "%s", f->error.msg);
+		return 1;
+	}
+	memset(in, 0, sizeof(*in));
+	in->path = in->display = f->path;
+	in->role = j->role;
+	in->material_role = j->material_role;
+	in->packing = j->packing;
+	in->packing_from = f->packing_from[0] ? f->packing_from : NULL;
+	in->nrules = j->nrules;
+	in->note = f->note;
+	in->rules = &j->rules;
+	in->color = c->color;
+	if (f->colorspace[0]) {
+		in->colorspace = f->colorspace;
+		in->colorspace_from = f->colorspace_from;
+	} else if (c->args->colorspace) {
+		in->colorspace = c->args->colorspace;
+		in->colorspace_from = "--colorspace";
+	}
+	in->channel = f->channel;
+	in->max_pixels = c->args->max_pixels;
+	if (f->mesh >= 0 && set->assets[f->mesh].has_mesh)
+		in->mesh = &set->assets[f->mesh].mesh;
+	in->tri_selected = f->tri_selected;
+	map_uv_scale(set, f, in->uv_scale);
+	companion_of(&f->ao, &in->ao);
+	companion_of(&f->metallic, &in->metallic);
+	in->rig = c->args->cast && f->cast ? &c->rig : NULL;
+	return 0;
+}
+
+/* ---- the result cache ------------------------------------------------------- */
+
+/* dir/.git: "dir/.git" when a folder; a worktree's '.git' file points to its own, whose 'commondir' names the shared one. */
+static int git_dir_at(const char *dir, char *out, size_t size)
+{
+	char path[4200], line[4096], common[4096];
+	struct stat st;
+	FILE *f;
+	size_t n;
+
+	snprintf(path, sizeof(path), "%s/.git", dir);
+	if (stat(path, &st) != 0)
+		return -1;
+	if (S_ISDIR(st.st_mode))
+		return snprintf(out, size, "%s", path) >= (int)size ? -1 : 0;
+	f = fopen(path, "r");
+	if (!f)
+		return -1;
+	n = fgets(line, sizeof(line), f) ? strcspn(line, "\r\n") : 0;
+	fclose(f);
+	line[n] = '\0';
+	if (strncmp(line, "gitdir: ", 8))
+		return -1;
+	if ((line[8] == '/' ? snprintf(path, sizeof(path), "%s", line + 8) :
+	     snprintf(path, sizeof(path), "%s/%s", dir, line + 8)) >= (int)sizeof(path))
+		return -1;
+	snprintf(common, sizeof(common), "%.4000s/commondir", path);
+	f = fopen(common, "r");
+	if (f) {
+		n = fgets(line, sizeof(line), f) ? strcspn(line, "\r\n") : 0;
+		fclose(f);
+		line[n] = '\0';
+		if (line[0] == '/')
+			snprintf(path, sizeof(path), "%s", line);
+		else if (line[0])
+			snprintf(path + strlen(path), sizeof(path) - strlen(path), "/%s", line);
+	}
+	return snprintf(out, size, "%s", path) >= (int)size ? -1 : 0;
+}
+
+/*
+ * Where results are kept: in the repository's git folder, which clones
+ * never share and 'git clean' never empties (with --staged git names it;
+ * otherwise the first '.git' above the current directory), else
+ * $XDG_CACHE_HOME/lightable ($HOME/.cache, the XDG Base Directory
+ * Specification's default); "" when there is neither.
+ */
+static void find_cache_dir(struct check_ctx *c)
+{
+	char dir[4096], git[4096];
+	const char *xdg = getenv("XDG_CACHE_HOME"), *home = getenv("HOME");
+	char *slash;
+
+	c->cache_dir[0] = '\0';
+	if (c->args->no_cache)
+		return;
+	if (c->staged_loaded && c->staged.git_dir[0]) {
+		snprintf(c->cache_dir, sizeof(c->cache_dir), "%.4000s/lightable/cache", c->staged.git_dir);
 		return;
 	}
-	memset(&in, 0, sizeof(in));
-	in.path = in.display = f->path;
-	in.role = j->role;
-	in.material_role = j->material_role;
-	in.packing = j->packing;
-	in.packing_from = f->packing_from[0] ? f->packing_from : NULL;
-	in.nrules = j->nrules;
-	in.note = f->note;
-	in.rules = &j->rules;
-	in.color = c->color;
-	if (f->colorspace[0]) {
-		in.colorspace = f->colorspace;
-		in.colorspace_from = f->colorspace_from;
-	} else if (c->args->colorspace) {
-		in.colorspace = c->args->colorspace;
-		in.colorspace_from = "--colorspace";
+	if (!c->args->staged && getcwd(dir, sizeof(dir))) {
+		for (;;) {
+			if (git_dir_at(dir, git, sizeof(git)) == 0) {
+				snprintf(c->cache_dir, sizeof(c->cache_dir), "%.4000s/lightable/cache", git);
+				return;
+			}
+			slash = strrchr(dir, '/');
+			if (!slash || slash == dir)
+				break;
+			*slash = '\0';
+		}
 	}
-	in.channel = f->channel;
-	in.max_pixels = c->args->max_pixels;
-	if (f->mesh >= 0 && set->assets[f->mesh].has_mesh)
-		in.mesh = &set->assets[f->mesh].mesh;
-	in.tri_selected = f->tri_selected;
-	map_uv_scale(set, f, in.uv_scale);
-	companion_of(&f->ao, &in.ao);
-	companion_of(&f->metallic, &in.metallic);
-	in.rig = c->args->cast && f->cast ? &c->rig : NULL;
+	if (xdg && xdg[0] == '/')	/* the spec: a relative path is invalid, and ignored */
+		snprintf(c->cache_dir, sizeof(c->cache_dir), "%.4000s/lightable", xdg);
+	else if (home && home[0] == '/')
+		snprintf(c->cache_dir, sizeof(c->cache_dir), "%.4000s/.cache/lightable", home);
+}
+
+/* What every key shares: the tool's build, its libraries, the colour config, the meshes. */
+static int prepare_cache(struct check_ctx *c, struct error *err)
+{
+	const char *config = color_config_source(c->color);
+	struct error ignored = ERROR_INIT;
+	int i;
+
+	find_cache_dir(c);
+	if (!c->cache_dir[0])
+		return 0;
+	snprintf(c->tool_id, sizeof(c->tool_id), "lightable %s build %s; %s; %s", LIGHTABLE_VERSION, build_id(),
+		 image_io_version(), color_io_version());
+	/* a config's content when it is a file (a built-in one is named by the version) */
+	if (check_cache_file_digest(config, c->color_digest, &ignored))
+		check_cache_digest(config, strlen(config), c->color_digest);
+	c->mesh_digest = calloc((size_t)(c->inputs.nassets ? c->inputs.nassets : 1), sizeof(*c->mesh_digest));
+	if (!c->mesh_digest)
+		return error_set(err, ERR_NOMEM, "out of memory");
+	for (i = 0; i < c->inputs.nassets; i++)
+		if (c->inputs.assets[i].has_mesh)
+			check_cache_mesh_digest(&c->inputs.assets[i].mesh, c->mesh_digest[i]);
+	return 0;
+}
+
+/* A file's content in a key: git's blob id for a staged file, else a SHA-256 of its bytes. */
+static int key_content(struct check_ctx *c, struct check_cache_key *k, const char *name, const char *path)
+{
+	unsigned char d[CHECK_CACHE_DIGEST];
+	struct error ignored = ERROR_INIT;
+	int e = c->staged_loaded ? staged_find(&c->staged, path) : -1;
+
+	if (e >= 0 && c->staged.entries[e].oid[0]) {
+		check_cache_key_str(k, name, "git blob");
+		check_cache_key_str(k, "oid", c->staged.entries[e].oid);
+		return 0;
+	}
+	if ((e >= 0 && staged_entry_write(&c->staged, e, &ignored)) ||
+	    check_cache_file_digest(path, d, &ignored))
+		return -1;	/* unreadable: the check says why, uncached */
+	check_cache_key_str(k, name, "sha256");
+	check_cache_key_add(k, "content", d, sizeof(d));
+	return 0;
+}
+
+/* The key of file i's check; -1 when it has none (a file that cannot be read). */
+static int job_key(struct check_ctx *c, int i, const struct check_input *in, char key[CHECK_CACHE_KEY_HEX])
+{
+	const struct input_file *f = &c->inputs.files[i];
+	struct check_cache_key k;
+
+	check_cache_key_init(&k);
+	check_cache_key_str(&k, "tool", c->tool_id);
+	check_cache_key_add(&k, "color config", c->color_digest, CHECK_CACHE_DIGEST);
+	check_cache_key_input(&k, in);
+	if (in->mesh)
+		check_cache_key_add(&k, "mesh content", c->mesh_digest[f->mesh], CHECK_CACHE_DIGEST);
+	if ((in->nrules && key_content(c, &k, "map", in->path)) ||
+	    (in->ao.path && key_content(c, &k, "ao map", in->ao.path)) ||
+	    (in->metallic.path && key_content(c, &k, "metalness map", in->metallic.path))) {
+		check_cache_key_release(&k);
+		return -1;
+	}
+	return check_cache_key_final(&k, key);
+}
+
+/* ---- checking ---------------------------------------------------------------- */
+
+/* File i's check (its blobs written first with --staged), and its result into the cache when keyed. */
+static void run_check(struct check_ctx *c, int i, struct check_file *out, const char *key, int threads)
+{
+	struct check_input in;
+	struct error err = ERROR_INIT, ignored = ERROR_INIT;
+
+	if (input_of(c, i, out, &in))
+		return;
 	in.threads = threads;
+	if (c->staged_loaded && (staged_ready(&c->staged, in.path, &err) || staged_ready(&c->staged, in.ao.path, &err) ||
+				 staged_ready(&c->staged, in.metallic.path, &err))) {
+		out->tool_error = exit_for(err.code);
+		snprintf(out->error, sizeof(out->error), "%s", err.msg);
+		return;
+	}
 	if (check_map(&in, out, &err)) {
 		out->tool_error = exit_for(err.code);
 		snprintf(out->error, sizeof(out->error), "%s", err.msg);
+		return;
 	}
+	if (key && key[0])	/* a cache that cannot be written is only slower */
+		check_cache_store(c->cache_dir, key, out, &ignored);
+}
+
+/* 1 when file i's result came from the cache; else its key ("" = none) for run_check. */
+static int from_cache(struct check_ctx *c, int i, struct check_file *out, char key[CHECK_CACHE_KEY_HEX])
+{
+	struct check_input in;
+
+	key[0] = '\0';
+	if (!c->cache_dir[0] || input_of(c, i, out, &in))
+		return 0;
+	if (job_key(c, i, &in, key)) {
+		key[0] = '\0';
+		return 0;
+	}
+	return check_cache_load(c->cache_dir, key, out, NULL, 0);
+}
+
+/* A guess at a file's work, to start the biggest first: its bytes, thrice for the sharpness measure. */
+static double job_cost(const struct check_ctx *c, int i)
+{
+	const struct input_file *f = &c->inputs.files[i];
+	struct stat st;
+	double bytes = stat(f->path, &st) == 0 ? (double)st.st_size : 0;
+	int e = c->staged_loaded ? staged_find(&c->staged, f->path) : -1;
+
+	if (e >= 0 && !c->staged.entries[e].written && c->staged.entries[e].size_hint > 0)
+		bytes = (double)c->staged.entries[e].size_hint;	/* a placeholder: the work tree's size */
+	return check_enabled(&c->jobs[i].rules, "sharpness") ? 3 * bytes : bytes;
+}
+
+struct ordered { int index; double cost; };
+
+static int by_cost(const void *a, const void *b)
+{
+	const struct ordered *x = a, *y = b;
+
+	if (x->cost != y->cost)
+		return x->cost < y->cost ? 1 : -1;
+	return x->index - y->index;	/* a total order: the same on every run */
+}
+
+/*
+ * Every file: the cached ones first (a key and a read each), then the
+ * rest, biggest first, one map per thread; a map checked alone gets
+ * every thread (its quick bake, its sharpness measure), never both kinds
+ * of parallelism at once.
+ */
+static int run_all(struct check_ctx *c, struct check_run *run, int threads, struct error *err)
+{
+	int n = c->inputs.nfiles, k, nmiss = 0;
+	struct ordered *order = calloc((size_t)(n ? n : 1), sizeof(*order));
+	char (*keys)[CHECK_CACHE_KEY_HEX] = calloc((size_t)(n ? n : 1), sizeof(*keys));
+	int *miss = calloc((size_t)(n ? n : 1), sizeof(*miss));
+
+	if (!order || !keys || !miss) {
+		free(order);
+		free(keys);
+		free(miss);
+		return error_set(err, ERR_NOMEM, "out of memory");
+	}
+	for (k = 0; k < n; k++) {
+		order[k].index = k;
+		order[k].cost = job_cost(c, k);
+	}
+	qsort(order, (size_t)n, sizeof(*order), by_cost);
+	#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+	for (k = 0; k < n; k++)
+		miss[k] = !from_cache(c, order[k].index, &run->files[order[k].index], keys[order[k].index]);
+	for (k = 0; k < n; k++)
+		if (miss[k])
+			order[nmiss++] = order[k];
+	#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+	for (k = 0; k < nmiss; k++)
+		run_check(c, order[k].index, &run->files[order[k].index], keys[order[k].index],
+			  nmiss == 1 ? threads : 1);
+	free(order);
+	free(keys);
+	free(miss);
+	return 0;
 }
 
 static int run_cast(struct check_ctx *c, struct check_run *run, struct error *err)
@@ -505,6 +774,7 @@ static int write_reports(const struct check_ctx *c, const struct check_run *run)
 static void release_ctx(struct check_ctx *c)
 {
 	free(c->jobs);
+	free(c->mesh_digest);
 	inputs_release(&c->inputs);
 	rules_release(&c->rules);
 	color_config_free(c->color);
@@ -535,7 +805,7 @@ int cmd_check(int argc, char **argv)
 	struct check_ctx c;
 	struct check_run run;
 	struct error err = ERROR_INIT;
-	int i, status, threads, inner;
+	int i, status, threads;
 
 	memset(&c, 0, sizeof(c));
 	memset(&run, 0, sizeof(run));
@@ -566,10 +836,12 @@ int cmd_check(int argc, char **argv)
 		}
 	}
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
-	inner = c.inputs.nfiles == 1 ? threads : 1;
-	#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-	for (i = 0; i < c.inputs.nfiles; i++)
-		run_job(&c, i, &run.files[i], inner);
+	if (prepare_cache(&c, &err) || run_all(&c, &run, threads, &err)) {
+		if (c.staged_loaded)
+			staged_leave(&c.staged);
+		status = cli_fail(&err, 0);
+		goto cleanup;
+	}
 	if (c.staged_loaded)
 		staged_leave(&c.staged);	/* reports go where the user named them */
 	if (args.cast && run_cast(&c, &run, &err)) {

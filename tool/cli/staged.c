@@ -11,6 +11,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <ftw.h>
+#include <limits.h>
 #include <spawn.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -201,29 +202,83 @@ static int make_parents(const char *root, char *file, struct error *err)
 	return 0;
 }
 
-/* Writes the staged content of top-level-relative 'top' to e->temp. */
-static int write_blob(const struct staged_list *list, const char *top, struct staged_entry *e,
-		      struct error *err)
+/*
+ * Writes the staged content of top-level-relative 'top' to e->temp, or,
+ * with placeholder set, only creates e->temp empty; over_placeholder
+ * writes into the placeholder made before (same file, same inode).
+ */
+static int write_blob_as(const struct staged_list *list, const char *top, struct staged_entry *e,
+			 int placeholder, int over_placeholder, struct error *err)
 {
 	char spec[4096 + 4], what[4200];
 	const char *argv[] = { "git", "-C", list->cwd, "cat-file", "--filters", spec, NULL };
+	struct stat st;
 	int fd, rc;
 
 	if (snprintf(e->temp, sizeof(e->temp), "%s/%s", list->dir, top) >= (int)sizeof(e->temp) ||
 	    snprintf(spec, sizeof(spec), ":0:%s", top) >= (int)sizeof(spec))
 		return error_set(err, ERR_LIMIT, "staged path '%s' is too long", top);
-	if (make_parents(list->dir, e->temp, err))
+	if (!over_placeholder && make_parents(list->dir, e->temp, err))
 		return -1;
-	fd = open(e->temp, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+	fd = open(e->temp, over_placeholder ? O_WRONLY | O_TRUNC | O_CLOEXEC :
+			   O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+	if (fd >= 0 && placeholder) {
+		if (fstat(fd, &st) == 0) {
+			e->dev = st.st_dev;
+			e->ino = st.st_ino;
+		}
+		close(fd);
+		return 0;
+	}
 	if (fd < 0)
 		return error_set(err, ERR_IO, "cannot write the staged copy of '%s': %s", e->path, strerror(errno));
 	snprintf(what, sizeof(what), "cannot read the staged '%s'", e->path);
 	rc = git_spawn(argv, what, fd, NULL, NULL, err);
 	if (close(fd) != 0 && rc == 0)
 		rc = error_set(err, ERR_IO, "cannot write the staged copy of '%s': %s", e->path, strerror(errno));
-	if (rc)
+	if (rc && !over_placeholder)
 		unlink(e->temp);
 	return rc;
+}
+
+static int write_blob(const struct staged_list *list, const char *top, struct staged_entry *e,
+		      struct error *err)
+{
+	return write_blob_as(list, top, e, 0, 0, err);
+}
+
+int staged_entry_write(struct staged_list *list, int i, struct error *err)
+{
+	struct staged_entry *e = &list->entries[i];
+	int rc = 0;
+
+	pthread_mutex_lock(&e->lock);
+	if (!e->written) {
+		rc = write_blob_as(list, e->top, e, 0, 1, err);
+		e->written = rc == 0;
+	}
+	pthread_mutex_unlock(&e->lock);
+	return rc;
+}
+
+int staged_find(const struct staged_list *list, const char *path)
+{
+	struct stat st;
+	int i;
+
+	if (stat(path, &st) != 0)
+		return -1;
+	for (i = 0; i < list->n; i++)
+		if (list->entries[i].ino == st.st_ino && list->entries[i].dev == st.st_dev)
+			return i;
+	return -1;
+}
+
+int staged_ready(struct staged_list *list, const char *path, struct error *err)
+{
+	int i = path && *path ? staged_find(list, path) : -1;
+
+	return i < 0 ? 0 : staged_entry_write(list, i, err);
 }
 
 static int add_entry(struct staged_list *list, int *cap, struct error *err)
@@ -255,7 +310,9 @@ static int collect_from_raw(struct staged_list *list, char *raw, size_t rawlen, 
 	while (p < end && *p == ':') {
 		char *meta = p, *top;
 		char path[4096];
-		int regular;
+		int regular, how = STAGED_WRITE;
+		struct staged_entry *e;
+		struct stat st;
 
 		p += strlen(p) + 1;
 		if (p >= end)
@@ -268,13 +325,20 @@ static int collect_from_raw(struct staged_list *list, char *raw, size_t rawlen, 
 			continue;
 		if (relative_to_cwd(top, prefix, path, sizeof(path)))
 			return error_set(err, ERR_LIMIT, "staged path '%s' is too long", top);
-		if (want && !want(path, ctx))
+		if (want && (how = want(path, ctx)) == STAGED_SKIP)
 			continue;
 		if (add_entry(list, &cap, err))
 			return -1;
-		snprintf(list->entries[list->n - 1].path, sizeof(list->entries[0].path), "%s", path);
-		if (write_blob(list, top, &list->entries[list->n - 1], err))
+		e = &list->entries[list->n - 1];
+		snprintf(e->path, sizeof(e->path), "%s", path);
+		snprintf(e->top, sizeof(e->top), "%s", top);
+		/* ":100644 100644 <old> <new> M": the new blob id is the 4th field */
+		if (strlen(meta) >= 15 + 41 + 41 && meta[15 + 41 + 40] == ' ')
+			snprintf(e->oid, sizeof(e->oid), "%.40s", meta + 15 + 41);
+		e->size_hint = stat(path, &st) == 0 ? (long long)st.st_size : -1;
+		if (write_blob_as(list, top, e, how == STAGED_DEFER, 0, err))
 			return -1;
+		e->written = how != STAGED_DEFER;
 	}
 	return 0;
 }
@@ -287,7 +351,7 @@ int staged_collect_matching(struct staged_list *list,
 	 * --no-relative: paths from the top even under diff.relative = true */
 	const char *diff_argv[] = { "git", "diff", "--cached", "--raw", "-z", "--no-abbrev",
 				    "--no-renames", "--no-relative", "--diff-filter=AM", NULL };
-	const char *prefix_argv[] = { "git", "rev-parse", "--show-prefix", NULL };
+	const char *prefix_argv[] = { "git", "rev-parse", "--show-prefix", "--git-common-dir", NULL };
 	const char *what = "cannot list staged files";
 	const char *tmpdir = getenv("TMPDIR");
 	char *prefix = NULL, *raw = NULL, *nl;
@@ -300,8 +364,19 @@ int staged_collect_matching(struct staged_list *list,
 	if (git_capture(prefix_argv, what, &prefix, &len, err))
 		return -1;
 	nl = strchr(prefix, '\n');
-	if (nl)
+	if (nl) {
+		char *gd = nl + 1, *gend = strchr(gd, '\n');
+
 		*nl = '\0';
+		if (gend)
+			*gend = '\0';
+		/* relative to the current directory unless absolute */
+		if (gd[0] == '/')
+			snprintf(list->git_dir, sizeof(list->git_dir), "%s", gd);
+		else if (gd[0] && snprintf(list->git_dir, sizeof(list->git_dir), "%s/%s", list->cwd, gd) >=
+				  (int)sizeof(list->git_dir))
+			list->git_dir[0] = '\0';	/* no cache rather than a wrong folder */
+	}
 	snprintf(list->prefix, sizeof(list->prefix), "%s", prefix);
 	if (git_capture(diff_argv, what, &raw, &len, err))
 		goto cleanup;
@@ -318,7 +393,20 @@ int staged_collect_matching(struct staged_list *list,
 		list->dir[0] = '\0';
 		goto cleanup;
 	}
+	if (list->dir[0] != '/') {	/* a relative TMPDIR: the checks run from inside the mirror */
+		char abs[PATH_MAX];
+
+		if (realpath(list->dir, abs) && strlen(abs) < sizeof(list->dir))
+			snprintf(list->dir, sizeof(list->dir), "%s", abs);
+	}
 	rc = collect_from_raw(list, raw, len, prefix, want, ctx, err);
+	if (!rc) {
+		int i;
+
+		for (i = 0; i < list->n; i++)	/* the array is final: no lock moves after this */
+			pthread_mutex_init(&list->entries[i].lock, NULL);
+		list->locks = 1;
+	}
 cleanup:
 	free(prefix);
 	free(raw);
@@ -343,11 +431,15 @@ static int remove_one(const char *path, const struct stat *st, int type, struct 
 
 void staged_list_release(struct staged_list *list)
 {
+	int i;
+
 	if (!list)
 		return;
 	staged_leave(list);
 	if (list->dir[0])
 		nftw(list->dir, remove_one, 16, FTW_DEPTH | FTW_PHYS);
+	for (i = 0; list->locks && i < list->n; i++)
+		pthread_mutex_destroy(&list->entries[i].lock);
 	free(list->entries);
 	memset(list, 0, sizeof(*list));
 }

@@ -25,12 +25,21 @@
 #ifndef LT_STAGED_H
 #define LT_STAGED_H
 
+#include <pthread.h>
 #include <stddef.h>
+#include <sys/types.h>
 #include "core/error.h"
 
 struct staged_entry {
 	char path[4096];	/* the file as git status shows it: relative to the current directory */
 	char temp[4096];	/* its staged content, a file of the same name under staged_list.dir */
+	char top[4096];		/* its path from the repository's top, as git names it */
+	char oid[41];		/* git's blob id of the staged content (hex) */
+	long long size_hint;	/* the work tree's copy's size in bytes, -1 unknown: a guess at the work */
+	int written;		/* the content is in temp (else temp is an empty placeholder) */
+	dev_t dev;		/* temp's file, to find the entry by any spelling of its path */
+	ino_t ino;
+	pthread_mutex_t lock;	/* one writer at a time (staged_entry_write) */
 };
 
 struct staged_list {
@@ -39,7 +48,9 @@ struct staged_list {
 	char dir[4096];		/* the private temporary directory, "" when none */
 	char prefix[4096];	/* the current directory relative to the top ("" or "a/b/") */
 	char cwd[4096];		/* the current directory, absolute, for git -C */
+	char git_dir[4096];	/* the repository's common git directory, absolute (.git) */
 	int entered;		/* inside the mirror (staged_enter) */
+	int locks;		/* the entries' locks are initialised */
 	int saved_cwd;		/* the way back while entered */
 };
 
@@ -49,11 +60,26 @@ struct staged_list {
  * be read or written; a failure leaves nothing on disk.
  */
 int staged_collect(struct staged_list *list, struct error *err);
-/* The same, keeping only the files for which want(path, ctx) is non-zero
- * (path as in staged_entry.path), so unrelated files are never written out. */
+/*
+ * The same, keeping only the files for which want(path, ctx) (path as in
+ * staged_entry.path) is not STAGED_SKIP, so unrelated files are never
+ * written out.  STAGED_DEFER lists a file with an empty placeholder under
+ * its name, its content written only by staged_entry_write(): a check can
+ * then read each blob as it goes (and a cached result needs none).
+ */
+enum { STAGED_SKIP = 0, STAGED_WRITE = 1, STAGED_DEFER = 2 };
 int staged_collect_matching(struct staged_list *list,
 			    int (*want)(const char *path, void *ctx), void *ctx,
 			    struct error *err);
+/*
+ * Writes entry i's content when it is not written yet; safe from many
+ * threads at once (each entry has its own lock, git runs per blob).
+ */
+int staged_entry_write(struct staged_list *list, int i, struct error *err);
+/* The entry whose file 'path' is (any spelling: compared by inode), or -1. */
+int staged_find(const struct staged_list *list, const char *path);
+/* staged_entry_write() of the entry 'path' is, if it is one; 0 for any other path. */
+int staged_ready(struct staged_list *list, const char *path, struct error *err);
 /*
  * Works inside the mirror: the current directory becomes its copy of the
  * current directory, so entries[i].path opens the staged content.
