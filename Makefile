@@ -46,7 +46,12 @@ DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-co
 DEPS_BENCH = $(DEPS_TEST) blender time
 
 PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
-PKG_LIBS   := $(shell pkg-config --libs OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
+# OpenImageIO is linked only into the module io/image_oiio.cpp becomes
+# (io/image_io_plugin.h): its ~260 libraries are loaded when an image is
+# read, not at every start.
+PKG_LIBS   := $(shell pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
+OIIO_LIBS  := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
+OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null)
 
 # One header per -dev package: a missing package is named before anything
 # compiles, not left to a missing-header error (make deps installs them).
@@ -54,16 +59,24 @@ DEV_HEADERS = libopenimageio-dev:OpenImageIO/imageio.h libopencolorio-dev:OpenCo
               libopenmesh-dev:OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh libembree-dev:embree3/rtcore.h \
               libinih-dev:ini.h libcjson-dev:cjson/cJSON.h libkissfft-dev:kissfft/kiss_fft.h
 
-CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' -D_POSIX_C_SOURCE=200809L
+CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' \
+           -DLIGHTABLE_OIIO_VERSION='"$(OIIO_VERSION)"' -D_POSIX_C_SOURCE=200809L
 CFLAGS   = -std=c11 $(OPT) -fopenmp $(CWARN) $(PKG_CFLAGS)
 CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
+# -O1: the linker's optimised hash tables; --as-needed: no DT_NEEDED for a
+# library nothing calls (docs/benchmarks.md, "Start-up")
+LDFLAGS  = -Wl,-O1 -Wl,--as-needed
 LDLIBS   = $(PKG_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
 
 TOOL_C   := $(sort $(wildcard tool/*/*.c))
-TOOL_CXX := $(sort $(wildcard tool/io/*.cpp))
+TOOL_CXX := $(filter-out tool/io/image_oiio.cpp,$(sort $(wildcard tool/io/*.cpp)))
 MAIN_OBJ := $(BUILD)/obj/tool/cli/main.o
 LIB_OBJS := $(filter-out $(MAIN_OBJ),$(patsubst %.c,$(BUILD)/obj/%.o,$(TOOL_C)) \
             $(patsubst %.cpp,$(BUILD)/obj/%.o,$(TOOL_CXX)))
+# the OpenImageIO module: the adapter and the core files it calls, as PIC
+PLUGIN      := $(BUILD)/lightable-oiio.so
+PLUGIN_OBJS := $(BUILD)/pic/tool/io/image_oiio.o $(BUILD)/pic/tool/core/error.o \
+               $(BUILD)/pic/tool/core/image.o $(BUILD)/pic/tool/core/fsutil.o
 
 UNIT_SRC  := $(sort $(wildcard tests/unit/test_*.c))
 UNIT_BINS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
@@ -79,10 +92,15 @@ QUIET_CXX = @echo '   ' CXX $@;
 QUIET_LD  = @echo '   ' LD  $@;
 endif
 
-all: $(BUILD)/lightable
+all: $(BUILD)/lightable $(PLUGIN)
 
 $(BUILD)/lightable: $(MAIN_OBJ) $(LIB_OBJS)
-	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+# -Bsymbolic: the module's calls bind inside it, never to the executable's
+# forwarding functions of the same names (io/image_io_load.c)
+$(PLUGIN): $(PLUGIN_OBJS)
+	$(QUIET_LD)$(CXX) -shared -Wl,-Bsymbolic $(LDFLAGS) -o $@ $^ $(LDSAN) $(OIIO_LIBS) -lz -lm
 
 $(BUILD)/.dev-packages:
 	@missing=; for pair in $(DEV_HEADERS); do \
@@ -103,22 +121,30 @@ $(BUILD)/obj/%.o: %.cpp | $(BUILD)/.dev-packages
 	@mkdir -p $(dir $@)
 	$(QUIET_CXX)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -MMD -MP -c -o $@ $<
 
-$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(LIB_OBJS)
+$(BUILD)/pic/%.o: %.c | $(BUILD)/.dev-packages
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_CC)$(CC) $(CPPFLAGS) $(CFLAGS) -fPIC -MMD -MP -c -o $@ $<
 
-$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIB_OBJS)
+$(BUILD)/pic/%.o: %.cpp | $(BUILD)/.dev-packages
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_CXX)$(CXX) $(CPPFLAGS) $(CXXFLAGS) -fPIC -MMD -MP -c -o $@ $<
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(LIB_OBJS) | $(PLUGIN)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+
+$(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIB_OBJS) | $(PLUGIN)
+	@mkdir -p $(dir $@)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
 
 # helpers the end-to-end tests run (tests/tools/*.c), linked like the unit tests
-$(BUILD)/tools/%: $(BUILD)/obj/tests/tools/%.o $(LIB_OBJS)
+$(BUILD)/tools/%: $(BUILD)/obj/tests/tools/%.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
 
-$(SAMPLE_GEN): $(BUILD)/obj/samples/make_samples.o $(LIB_OBJS)
+$(SAMPLE_GEN): $(BUILD)/obj/samples/make_samples.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
 
 # -- packages ---------------------------------------------------------------
 # Installs what is missing with apt-get when run as root; otherwise prints
@@ -161,7 +187,7 @@ test: deps-test
 	@$(MAKE) --no-print-directory all
 	@sh tests/run.sh build/asan
 
-test-bins: $(BUILD)/lightable $(UNIT_BINS) $(TOOLS_BINS) $(SAMPLE_GEN)
+test-bins: $(BUILD)/lightable $(PLUGIN) $(UNIT_BINS) $(TOOLS_BINS) $(SAMPLE_GEN)
 
 # -- benchmarks -------------------------------------------------------------
 bench: deps-bench
@@ -170,8 +196,9 @@ bench: deps-bench
 
 # -- install ----------------------------------------------------------------
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lightable
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/lightable $(DESTDIR)$(PREFIX)/lib/lightable
 	install -m 755 $(BUILD)/lightable $(DESTDIR)$(PREFIX)/bin/lightable
+	install -m 644 $(PLUGIN) $(DESTDIR)$(PREFIX)/lib/lightable/lightable-oiio.so
 	cp -R rules presets $(DESTDIR)$(PREFIX)/share/lightable/
 
 # Every header must stand alone as C11; the adapter headers also as C++17.

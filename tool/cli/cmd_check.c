@@ -685,10 +685,13 @@ static int run_all(struct check_ctx *c, struct check_run *run, int threads, stru
 	for (k = 0; k < n; k++)
 		if (miss[k])
 			order[nmiss++] = order[k];
-	#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-	for (k = 0; k < nmiss; k++)
-		run_check(c, order[k].index, &run->files[order[k].index], keys[order[k].index],
-			  nmiss == 1 ? threads : 1);
+	if (nmiss == 1)		/* outside a parallel region: its own loops get the threads */
+		run_check(c, order[0].index, &run->files[order[0].index], keys[order[0].index], threads);
+	else {
+		#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+		for (k = 0; k < nmiss; k++)
+			run_check(c, order[k].index, &run->files[order[k].index], keys[order[k].index], 1);
+	}
 	free(order);
 	free(keys);
 	free(miss);
@@ -815,6 +818,19 @@ int cmd_check(int argc, char **argv)
 		return status < 0 ? EXIT_OK : status;
 	}
 	c.args = &args;
+	/*
+	 * Nearly every check reads an image: OpenImageIO's libraries load on
+	 * the other core while the rules, git and the cache are read.  What
+	 * would wait for the loader's lock meanwhile comes first: the build id
+	 * (dl_iterate_phdr) and the threads (their TLS), started here and
+	 * kept by OpenMP for the parallel loops.
+	 */
+	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
+	build_id();
+	i = 0;
+	#pragma omp parallel num_threads(threads) reduction(+ : i)
+	i++;	/* a region with a body: GCC drops an empty one */
+	image_io_preload();
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
 	    collect_inputs(&c, &err) || resolve_jobs(&c, &err)) {
 		if (c.staged_loaded)
@@ -835,7 +851,6 @@ int cmd_check(int argc, char **argv)
 			goto cleanup;
 		}
 	}
-	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
 	if (prepare_cache(&c, &err) || run_all(&c, &run, threads, &err)) {
 		if (c.staged_loaded)
 			staged_leave(&c.staged);

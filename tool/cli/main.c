@@ -6,6 +6,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli/commands.h"
 #include "io/color.h"
 #include "io/image_io.h"
@@ -86,6 +87,7 @@ static void print_version(void)
 int main(int argc, char **argv)
 {
 	const struct command *c;
+	int status;
 
 	if (argc < 2) {
 		print_overview(stderr);
@@ -105,5 +107,12 @@ int main(int argc, char **argv)
 		print_overview(stderr);
 		return EXIT_USAGE;
 	}
-	return c->fn(argc - 1, argv + 1);
+	status = c->fn(argc - 1, argv + 1);
+	if (image_io_loading()) {
+		/* a preload nobody needed is still in the loader (io/image_io.h):
+		 * exit() would wait for it in the loader's lock; the command is done */
+		fflush(NULL);
+		_exit(status);
+	}
+	return status;
 }

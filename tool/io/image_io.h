@@ -185,8 +185,19 @@ int image_read_meta(const char *path, const char *name, char *out, size_t outsiz
 int image_resize(const struct image *src, int width, int height, const char *filter,
 		 struct image *dst, struct error *err) LT_NOEXCEPT;
 
-/* "OpenImageIO 2.4.7" for --version. */
+/* "OpenImageIO 2.4.7" for --version: the version built against. */
 const char *image_io_version(void) LT_NOEXCEPT;
+
+/*
+ * The OpenImageIO module (image_io_plugin.h) is loaded by the first call
+ * that reads or writes an image.  image_io_load() loads it now (0, or -1
+ * with why); image_io_preload() starts loading it on another thread, so
+ * that a command which will read images can do other work meanwhile.
+ */
+int image_io_load(struct error *err) LT_NOEXCEPT;
+void image_io_preload(void) LT_NOEXCEPT;
+/* 1 while a preload is still loading: the process should then leave with _exit(). */
+int image_io_loading(void) LT_NOEXCEPT;
 
 #ifdef __cplusplus
 }

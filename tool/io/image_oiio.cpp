@@ -94,6 +94,7 @@
 #include <zlib.h>
 
 #include "image_io.h"
+#include "image_io_plugin.h"
 #include "shim.hh"
 #include "../core/fsutil.h"
 
@@ -403,8 +404,10 @@ int read_body(const char *path, const struct image_read_options *opt,
 	msg = in->geterror();
 	if (!ok || !msg.empty()) {
 		image_release(&out);
-		if (img8)
-			image_u8_release(img8);
+		if (img8) {
+			free(img8->data);
+			memset(img8, 0, sizeof(*img8));
+		}
 		msg = oiio_message(msg, "read failed");
 		return error_set(err, ERR_FORMAT, "cannot read '%s': %s", path, msg.c_str());
 	}
@@ -1195,14 +1198,7 @@ int image_read_8bit(const char *path, const struct image_read_options *opt, stru
 	return shim_guard(err, path, [&] { return read_body(path, opt, img, img8, info, err); });
 }
 
-void image_u8_release(struct image_u8 *img) noexcept
-{
-	if (!img)
-		return;
-	free(img->data);
-	img->data = nullptr;
-	img->width = img->height = img->channels = 0;
-}
+
 
 int image_write(const char *path, const struct image *img,
 		const struct image_write_options *opt, struct error *err) noexcept
@@ -1282,3 +1278,15 @@ const char *image_io_version(void) noexcept
 }
 
 } // extern "C"
+
+/* The module's one entry (image_io_plugin.h): every function above, by address. */
+extern "C" __attribute__((visibility("default"))) const struct image_io_table *lightable_image_io_table(void)
+{
+	static const struct image_io_table table = {
+		sizeof(struct image_io_table),
+		image_read_info, image_read, image_read_8bit, image_write, image_write_into,
+		image_write_layers, image_write_layers_into, image_read_layer, image_encode_png,
+		image_text_size, image_draw_text, image_read_meta, image_resize, image_io_version,
+	};
+	return &table;
+}
