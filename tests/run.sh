@@ -13,6 +13,8 @@ export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
+# check's result cache outside a repository (cmd_check.c): the suite's own, not the user's
+export XDG_CACHE_HOME="$scratch/xdg-cache"
 passed=0
 failed=0
 skipped=0

@@ -487,10 +487,28 @@ static int git_dir_at(const char *dir, char *out, size_t size)
 	return snprintf(out, size, "%s", path) >= (int)size ? -1 : 0;
 }
 
+/* dir is one of $GIT_CEILING_DIRECTORIES (colon-separated): git looks no higher, nor do we. */
+static int is_ceiling(const char *dir)
+{
+	const char *list = getenv("GIT_CEILING_DIRECTORIES"), *p;
+	size_t n = strlen(dir);
+
+	for (p = list; p && *p; p += strcspn(p, ":"), p += *p == ':') {
+		size_t len = strcspn(p, ":");
+
+		while (len > 1 && p[len - 1] == '/')
+			len--;
+		if (len == n && !strncmp(p, dir, n))
+			return 1;
+	}
+	return 0;
+}
+
 /*
  * Where results are kept: in the repository's git folder, which clones
  * never share and 'git clean' never empties (with --staged git names it;
- * otherwise the first '.git' above the current directory), else
+ * otherwise the first '.git' above the current directory, as git finds
+ * it, $GIT_CEILING_DIRECTORIES included), else
  * $XDG_CACHE_HOME/lightable ($HOME/.cache, the XDG Base Directory
  * Specification's default); "" when there is neither.
  */
@@ -517,6 +535,8 @@ static void find_cache_dir(struct check_ctx *c)
 			if (!slash || slash == dir)
 				break;
 			*slash = '\0';
+			if (is_ceiling(dir))
+				break;
 		}
 	}
 	if (xdg && xdg[0] == '/')	/* the spec: a relative path is invalid, and ignored */
