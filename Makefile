@@ -30,11 +30,17 @@ endif
 ifeq ($(config),sanitize)
 BUILD    = build/asan
 OPT      = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+# The executables also load OpenImageIO at start here, so its libraries get
+# their thread-local storage then: GCC 12's LeakSanitizer misreads the
+# dynamic TLS of libraries dlopen'ed later ("Tracer caught signal 11" at
+# exit).  The module is still dlopen'ed, through the same code.
 LDSAN    = -fsanitize=address,undefined
+LDSAN_OIIO = -Wl,--no-as-needed $(OIIO_LIBS) -Wl,--as-needed
 else
 BUILD    = build
 OPT      = -O2 -g
 LDSAN    =
+LDSAN_OIIO =
 endif
 
 # Debian packages the tool builds against (and the font its labels use),
@@ -95,7 +101,7 @@ endif
 all: $(BUILD)/lightable $(PLUGIN)
 
 $(BUILD)/lightable: $(MAIN_OBJ) $(LIB_OBJS)
-	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
 
 # -Bsymbolic: the module's calls bind inside it, never to the executable's
 # forwarding functions of the same names (io/image_io_load.c)
@@ -131,20 +137,20 @@ $(BUILD)/pic/%.o: %.cpp | $(BUILD)/.dev-packages
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
 
 $(BUILD)/bench/%: $(BUILD)/obj/tests/bench/%.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
 
 # helpers the end-to-end tests run (tests/tools/*.c), linked like the unit tests
 $(BUILD)/tools/%: $(BUILD)/obj/tests/tools/%.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
 
 $(SAMPLE_GEN): $(BUILD)/obj/samples/make_samples.o $(LIB_OBJS) | $(PLUGIN)
 	@mkdir -p $(dir $@)
-	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDLIBS)
+	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
 
 # -- packages ---------------------------------------------------------------
 # Installs what is missing with apt-get when run as root; otherwise prints

@@ -13,7 +13,9 @@
 # 2. What each check costs: the same map checked under rule files that turn
 #    all but one check off, and a perf profile of a 4K check.
 # 3. A pre-commit: a temporary git repository with 50 2K maps staged,
-#    'lightable check --staged', and the plain check of the same files.
+#    'lightable check --staged' on an empty cache, again with one map
+#    changed, again with none, against decoding the same files as 8-bit in
+#    two processes; the plain check of the same files.
 # 4. Peak memory (GNU time's max RSS) of checking an 8K RGBA map.
 #
 # The maps are made once and kept in BUILD/bench/cache under a key of the
@@ -141,7 +143,19 @@ while [ $r -lt "$REPEAT" ]; do
 	awk '{ print $1, $2 + $3, $4 }' "$W/t/startup.time" >>"$W/t/startup.runs"
 done
 nlibs=$(ldd "$LT" | grep -c '=>' || true)
+oiio_so=$(dirname "$LT")/lightable-oiio.so
+nlibs_oiio=$(ldd "$oiio_so" | grep -c '=>' || true)
+# and with OpenImageIO's module loaded: decoding a 16x16 map
+oiiotool --pattern constant:color=0.5,0.5,0.5 16x16 3 -d uint8 -o "$W/maps/tiny.png"
+: >"$W/t/startup-oiio.runs"
+r=0
+while [ $r -lt "$REPEAT" ]; do
+	r=$((r + 1))
+	bench_time "$W/t/startup-oiio" "$DEC" "$W/maps/tiny.png"
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/startup-oiio.time" >>"$W/t/startup-oiio.runs"
+done
 bench_cmd "/usr/bin/time build/lightable --version    # start-up; ldd build/lightable | grep -c '=>' counts its shared libraries"
+bench_cmd "/usr/bin/time build/bench/decode_only tiny.png    # start-up and OpenImageIO's module (ldd build/lightable-oiio.so) on a 16x16 map"
 
 # per map: src fmt size bytes dec_wall dec_cpu chk_wall chk_cpu ratio_wall
 #          ratio_cpu read_s dec_rss chk_rss status runs
@@ -164,9 +178,9 @@ for src in bottle head; do
 				# alternate the order, so neither always runs first
 				if [ $((r % 2)) = 1 ]; then
 					bench_time "$p-dec" "$DEC" "$f"
-					chk_time "$p-chk" "$LT" check "$f"
+					chk_time "$p-chk" "$LT" check --no-cache "$f"
 				else
-					chk_time "$p-chk" "$LT" check "$f"
+					chk_time "$p-chk" "$LT" check --no-cache "$f"
 					bench_time "$p-dec" "$DEC" "$f"
 				fi
 				echo "$(cat "$p-dec.time") $(cat "$p-chk.time") $(awk '{ print $(NF - 1) }' "$p-dec.out")" >>"$p.pairs"
@@ -185,7 +199,7 @@ for src in bottle head; do
 	done
 done
 bench_cmd "# per map, in turns, $REPEAT runs each ($REPEAT_BIG at ${BIG}+); default rules, default threads:"
-bench_cmd "/usr/bin/time -f '%e %U %S %M' build/bench/decode_only MAP; /usr/bin/time -f '%e %U %S %M' build/lightable check MAP"
+bench_cmd "/usr/bin/time -f '%e %U %S %M' build/bench/decode_only MAP; /usr/bin/time -f '%e %U %S %M' build/lightable check --no-cache MAP"
 
 # -- 2. what each check costs ------------------------------------------------------
 # hygiene, histogram and darkness always measure (their rules only gate the
@@ -203,8 +217,8 @@ r=0
 while [ $r -lt "$REPEAT_BIG" ]; do
 	r=$((r + 1))
 	bench_time "$W/t/brk-dec" "$DEC" "$bf"
-	chk_time "$W/t/brk-nosharp" "$LT" check -v --rules "$W/rules-nosharp" "$bf"
-	chk_time "$W/t/brk-all" "$LT" check -v "$bf"
+	chk_time "$W/t/brk-nosharp" "$LT" check --no-cache -v --rules "$W/rules-nosharp" "$bf"
+	chk_time "$W/t/brk-all" "$LT" check --no-cache -v "$bf"
 	for v in dec nosharp all; do
 		awk '{ print $1, $2 + $3 }' "$W/t/brk-$v.time" >>"$W/t/brk-$v.runs"
 	done
@@ -215,12 +229,12 @@ done
 measured_all=$(sed -n 's/.*: info: measured: .*counted; //p' "$W/t/brk-all.out")
 measured_nosharp=$(sed -n 's/.*: info: measured: .*counted; //p' "$W/t/brk-nosharp.out")
 bench_cmd "# the sharpness check's cost: rules-nosharp/ holds rules/default.rules and zz-bench.rules: [rule bench-no-sharpness] match = * sharpness.severity = off"
-bench_cmd "build/bench/decode_only head_${bk}_diffuse.png; build/lightable check -v --rules rules-nosharp head_${bk}_diffuse.png; build/lightable check -v head_${bk}_diffuse.png"
+bench_cmd "build/bench/decode_only head_${bk}_diffuse.png; build/lightable check --no-cache -v --rules rules-nosharp head_${bk}_diffuse.png; build/lightable check --no-cache -v head_${bk}_diffuse.png"
 
 if [ "$have_perf" = 1 ]; then
 	pk=$(size_tag "$PERF_SIZE")
 	bench_log "perf profile of the check of head_${pk}_diffuse.png"
-	perf record -q -F 1999 -o "$W/perf.data" -- "$LT" check "$W/maps/head_${pk}_diffuse.png" \
+	perf record -q -F 1999 -o "$W/perf.data" -- "$LT" check --no-cache "$W/maps/head_${pk}_diffuse.png" \
 		>/dev/null 2>"$W/perf.err" || [ $? = 1 ] || bench_die "perf record failed: $(cat "$W/perf.err")"
 	perf report -i "$W/perf.data" --no-children --sort dso,sym --stdio 2>/dev/null |
 		awk '/^ *[0-9.]+%/ { p = $1; sub("%", "", p); d = $2; s = $0;
@@ -233,7 +247,7 @@ if [ "$have_perf" = 1 ]; then
 	perf_n=$(perf report -i "$W/perf.data" --stdio 2>/dev/null | sed -n 's/^# Samples: \([0-9.]*[KM]*\).*/\1/p' | head -n 1)
 	perf_dec_n=$(perf report -i "$W/perf-dec.data" --stdio 2>/dev/null | sed -n 's/^# Samples: \([0-9.]*[KM]*\).*/\1/p' | head -n 1)
 	rm -f "$W/perf.data" "$W/perf-dec.data"
-	bench_cmd "perf record -F 1999 -- build/lightable check head_${pk}_diffuse.png; perf report --no-children --sort dso,sym    # and the same for build/bench/decode_only"
+	bench_cmd "perf record -F 1999 -- build/lightable check --no-cache head_${pk}_diffuse.png; perf report --no-children --sort dso,sym    # and the same for build/bench/decode_only"
 fi
 
 # -- 3. pre-commit ---------------------------------------------------------------
@@ -264,28 +278,55 @@ done
 git -C "$R" add textures
 staged_n=$(git -C "$R" diff --cached --name-only | wc -l)
 staged_mb=$(du -sm "$R/textures" | cut -f1)
-: >"$W/t/pre-staged.runs"
-: >"$W/t/pre-plain.runs"
+pre_load0=$(cut -d' ' -f1-3 /proc/loadavg)
+# the decode baseline: the same files as 8-bit, in two processes at once
+# (one per core), each decoding every other file
+ls "$R"/textures/*.png >"$W/t/pre-files"
+awk 'NR % 2 == 1' "$W/t/pre-files" >"$W/t/pre-files.1"
+awk 'NR % 2 == 0' "$W/t/pre-files" >"$W/t/pre-files.2"
+{
+	echo '#!/bin/sh'
+	echo "xargs '$DEC' <'$W/t/pre-files.1' >/dev/null &"
+	echo "xargs '$DEC' <'$W/t/pre-files.2' >/dev/null &"
+	echo 'wait'
+} >"$W/t/decode2.sh"
+: >"$W/t/pre-first.runs"
+: >"$W/t/pre-dec2.runs"
+: >"$W/t/pre-one.runs"
+: >"$W/t/pre-cached.runs"
 r=0
 while [ $r -lt "$PRE_REPEAT" ]; do
 	r=$((r + 1))
-	chk_time "$W/t/pre-staged" env -C "$R" "$LT" check --staged
-	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-staged.time" >>"$W/t/pre-staged.runs"
+	# in turns: the decode, the first run (an empty cache), one map changed, nothing changed
+	bench_time "$W/t/pre-dec2" sh "$W/t/decode2.sh"
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-dec2.time" >>"$W/t/pre-dec2.runs"
+	rm -rf "$R/.git/lightable"
+	chk_time "$W/t/pre-first" env -C "$R" "$LT" check --staged
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-first.time" >>"$W/t/pre-first.runs"
+	# a new blob for one map each time (0.1% brighter, r times), staged again
+	oiiotool "$R/textures/bottle_01_diffuse.png" --mulc "1.00$r" -o "$R/textures/bottle_01_diffuse.png"
+	git -C "$R" add textures/bottle_01_diffuse.png
+	chk_time "$W/t/pre-one" env -C "$R" "$LT" check --staged
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-one.time" >>"$W/t/pre-one.runs"
+	chk_time "$W/t/pre-cached" env -C "$R" "$LT" check --staged
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-cached.time" >>"$W/t/pre-cached.runs"
+	cmp -s "$W/t/pre-one.out" "$W/t/pre-cached.out" ||
+		bench_die "the cached pre-commit's report differs from the one that checked the changed map"
 done
+cache_mb=$(du -sm "$R/.git/lightable" | cut -f1)
+# for scale: the work tree's files (no git, no cache), and one thread
 # shellcheck disable=SC2046
-chk_time "$W/t/pre-plain" env -C "$R" "$LT" check $(cd "$R" && ls textures/*.png)
-awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-plain.time" >>"$W/t/pre-plain.runs"
-# one thread, and OpenImageIO's decode alone, for scale
-chk_time "$W/t/pre-one" env -C "$R" "$LT" check --staged --threads 1
-# shellcheck disable=SC2046
-bench_time "$W/t/pre-dec" "$DEC" $(ls "$R"/textures/*.png)
-pre_checked=$(grep -c '' "$W/t/pre-staged.out" || true)
-pre_summary=$(tail -n 1 "$W/t/pre-staged.out")
+chk_time "$W/t/pre-plain" env -C "$R" "$LT" check --no-cache $(cd "$R" && ls textures/*.png)
+chk_time "$W/t/pre-1thread" env -C "$R" "$LT" check --staged --no-cache --threads 1
+pre_load1=$(cut -d' ' -f1-3 /proc/loadavg)
+pre_checked=$(grep -c '' "$W/t/pre-first.out" || true)
+pre_summary=$(tail -n 1 "$W/t/pre-first.out")
 bench_cmd "# pre-commit: a git repository with textures/bottle_NN_diffuse.png, NN = 01..$PRE_N:"
 bench_cmd "oiiotool $BOTTLE_SHOWN --mulc 0.80+0.008*NN [--flop for even NN] -o textures/bottle_NN_diffuse.png; git add textures"
-bench_cmd "/usr/bin/time build/lightable check --staged    # $PRE_REPEAT runs"
-bench_cmd "/usr/bin/time build/lightable check textures/*.png"
-bench_cmd "/usr/bin/time build/lightable check --staged --threads 1; /usr/bin/time build/bench/decode_only textures/*.png"
+bench_cmd "ls textures/*.png | awk 'NR % 2 == 1' | xargs build/bench/decode_only & ls textures/*.png | awk 'NR % 2 == 0' | xargs build/bench/decode_only & wait    # the baseline"
+bench_cmd "rm -rf .git/lightable; /usr/bin/time build/lightable check --staged    # the first run"
+bench_cmd "oiiotool textures/bottle_01_diffuse.png --mulc 1.00R -o textures/bottle_01_diffuse.png; git add textures; /usr/bin/time build/lightable check --staged    # one map changed; then once more: nothing changed"
+bench_cmd "/usr/bin/time build/lightable check --no-cache textures/*.png; /usr/bin/time build/lightable check --staged --no-cache --threads 1"
 
 # -- 4. peak memory: an 8K RGBA map ---------------------------------------------------
 mk=$(size_tag "$MEM_SIZE")
@@ -294,20 +335,23 @@ make_map "bottle_${mk}_rgba_diffuse.png" "$BOTTLE" --resize "${MEM_SIZE}x$MEM_SI
 	"$BOTTLE_ORM" --resize "${MEM_SIZE}x$MEM_SIZE" --ch R --chappend --chnames R,G,B,A
 mf=$W/maps/bottle_${mk}_rgba_diffuse.png
 cat "$mf" >/dev/null
-chk_time "$W/t/mem-chk" "$LT" check -v "$mf"
+chk_time "$W/t/mem-chk" "$LT" check --no-cache -v "$mf"
 bench_time "$W/t/mem-dec" "$DEC" "$mf"
-chk_time "$W/t/mem-small" "$LT" check "$W/maps/head_$(size_tag "$(echo "$SIZES" | cut -d' ' -f1)")_diffuse.png"
+chk_time "$W/t/mem-small" "$LT" check --no-cache "$W/maps/head_$(size_tag "$(echo "$SIZES" | cut -d' ' -f1)")_diffuse.png"
 mem_info=$(oiiotool --info "$mf" | sed 's/^[^:]*: *//')
 bench_cmd "# peak memory: WaterBottle's base colour at ${MEM_SIZE}, its ORM's occlusion as alpha"
 bench_cmd "oiiotool $BOTTLE_SHOWN --resize ${MEM_SIZE}x$MEM_SIZE $ORM_SHOWN --resize ${MEM_SIZE}x$MEM_SIZE --ch R --chappend --chnames R,G,B,A -o bottle_${mk}_rgba_diffuse.png"
-bench_cmd "/usr/bin/time -v build/lightable check bottle_${mk}_rgba_diffuse.png; /usr/bin/time -v build/bench/decode_only bottle_${mk}_rgba_diffuse.png"
+bench_cmd "/usr/bin/time -v build/lightable check --no-cache bottle_${mk}_rgba_diffuse.png; /usr/bin/time -v build/bench/decode_only bottle_${mk}_rgba_diffuse.png"
 
 # == the fragment =====================================================================
 mib() { awk -v k="$1" 'BEGIN { printf "%.0f", k / 1024 }'; }
 worst=$(sort -k9 -g "$W/permap.tsv" | tail -n 1)
 best=$(sort -k9 -g "$W/permap.tsv" | head -n 1)
 over=$(awk '$9 > 1.5' "$W/permap.tsv" | wc -l)
-pre_wall=$(median "$W/t/pre-staged.runs" 1)
+pre_wall=$(median "$W/t/pre-first.runs" 1)
+pre_dec=$(median "$W/t/pre-dec2.runs" 1)
+pre_ratio=$(awk -v a="$pre_wall" -v b="$pre_dec" 'BEGIN { printf "%.2f", a / b }')
+pre_one=$(median "$W/t/pre-one.runs" 1)
 mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 
 {
@@ -316,7 +360,9 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo "| headline | measured | target |"
 	echo "|---|---|---|"
 	echo "| check / decode, per map (wall clock; $(wc -l <"$W/permap.tsv") maps: 2 sources x PNG, JPEG x $(echo "$SIZES" | wc -w) sizes) | $(echo "$best" | awk '{ printf "%.2fx", $9 }') to $(echo "$worst" | awk '{ printf "%.2fx (%s %s %s)", $9, $1, $3, ($2 == "jpg" ? "JPEG" : "PNG") }'); $over over the target | <= 1.5x |"
-	echo "| pre-commit, $staged_n ${pk} maps: \`check --staged\` | $(awk -v s="$pre_wall" 'BEGIN { printf "%.2f s", s }') (median of $PRE_REPEAT) | <= 3 s on 2 cores |"
+	echo "| pre-commit, $staged_n ${pk} maps: \`check --staged\` / 8-bit decode in 2 processes | $(awk -v s="$pre_wall" 'BEGIN { printf "%.2f s", s }') / $(awk -v s="$pre_dec" 'BEGIN { printf "%.2f s", s }') = **${pre_ratio}x** (medians of $PRE_REPEAT) | <= 1.5x |"
+	echo "| pre-commit again, one map changed (the others cached) | **$(awk -v s="$pre_one" 'BEGIN { printf "%.2f s", s }')** | <= 0.5 s |"
+	echo "| start-up: \`lightable --version\` | $(median "$W/t/startup.runs" 1) s, $(mib "$(median "$W/t/startup.runs" 3)") MiB | |"
 	echo "| peak memory, ${MEM_SIZE}x$MEM_SIZE RGBA map | $(mib "$mem_kb") MiB | <= 1536 MiB |"
 	echo
 	echo "This section: started $sec_started, $(($(date +%s) - sec_t0)) s; \`$("$LT" --version | head -n 1)\` of commit"
@@ -326,9 +372,11 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo "hygiene, histogram and darkness run) and the Lee Perry-Smith Map-COL (\`$HEAD_SHOWN\`,"
 	echo "1024; named \`head_*\`, so it also has the face role and the sharpness check runs),"
 	echo "re-encoded and resized with oiiotool (Lanczos-3 \`--resize\`; JPEG quality $JPEG_Q). Default rules"
-	echo "(\`rules/default.rules\`), default \`--threads\` (all cores). *decode*: \`tests/bench/decode_only.c\`,"
-	echo "which calls \`image_read()\` (OpenImageIO, into float, the tool's own read) and nothing"
-	echo "else, linked with the tool's objects so that it starts up as \`lightable\` does."
+	echo "(\`rules/default.rules\`), default \`--threads\` (all cores), \`--no-cache\` (every check here is"
+	echo "computed, none read from the result cache, but the pre-commit's second and third runs)."
+	echo "*decode*: \`tests/bench/decode_only.c\`, which reads the file through OpenImageIO as the"
+	echo "check does (an 8-bit file as bytes, \`image_read_8bit()\`) and nothing else, linked with the"
+	echo "tool's objects so that it starts up as \`lightable\` does."
 	echo
 	echo "### Check against decode, per map"
 	echo
@@ -351,9 +399,10 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 		END { printf "%s %s %s; ", s, (f == "jpg" ? "JPEG" : "PNG"), r }' "$W/permap.tsv"; done; done | sed 's/; $//')."
 	echo
 	echo "Both commands pay the same start-up: \`lightable --version\` takes"
-	echo "$(median "$W/t/startup.runs" 1) s wall, $(median "$W/t/startup.runs" 2) s CPU and $(mib "$(median "$W/t/startup.runs" 3)") MiB (median of $REPEAT), the dynamic"
-	echo "linking of the $nlibs shared libraries it loads (most of them OpenImageIO's own"
-	echo "dependencies), so at 1K the ratio is mostly that constant."
+	echo "$(median "$W/t/startup.runs" 1) s wall, $(median "$W/t/startup.runs" 2) s CPU and $(mib "$(median "$W/t/startup.runs" 3)") MiB (median of $REPEAT; $nlibs shared libraries),"
+	echo "and the first image read loads OpenImageIO's module and its $nlibs_oiio libraries: decoding a 16x16"
+	echo "map takes $(median "$W/t/startup-oiio.runs" 1) s wall, $(median "$W/t/startup-oiio.runs" 2) s CPU and $(mib "$(median "$W/t/startup-oiio.runs" 3)") MiB in all (\"Start-up\" below), so at 1K"
+	echo "the ratio is mostly that constant."
 	echo
 	echo "### What each check costs"
 	echo
@@ -412,18 +461,28 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo "A temporary git repository with \`textures/bottle_01_diffuse.png\` ..."
 	echo "\`bottle_$(printf '%02d' "$PRE_N")_diffuse.png\` staged ($staged_mb MB): WaterBottle's base colour"
 	echo "times 0.808 ... $(bench_calc "0.80 + 0.008 * $PRE_N"), every other one mirrored, so that"
-	echo "each is a different blob. \`--staged\` reads each blob from the index into a temporary"
-	echo "directory (\`git cat-file\`) and checks it; the plain check reads the work tree. Maps"
-	echo "are checked in parallel, one per thread."
+	echo "each is a different blob. \`--staged\` lists the index (\`git diff --cached --raw\`), writes"
+	echo "each blob (\`git cat-file\`) when its check reaches it, on the core that checks it, and checks"
+	echo "the maps in parallel, one per core, biggest first; a map whose key (its blob id, the rules' values"
+	echo "for it, the tool's build: docs/precommit.md, \"The result cache\") has an entry in"
+	echo "\`.git/lightable/cache\` takes the entry and needs no blob. *decode, 2 processes*: \`decode_only\`"
+	echo "(OpenImageIO's 8-bit read, no conversion to float) on every other file, two processes at once."
+	echo "The four runs took turns, $PRE_REPEAT times; medians. Load average $pre_load0 before, $pre_load1 after."
 	echo
-	echo "| command | wall s | CPU s | max RSS |"
+	echo "| run | wall s | CPU s | max RSS |"
 	echo "|---|---:|---:|---:|"
-	echo "| \`lightable check --staged\` (median of $PRE_REPEAT) | **$(awk -v s="$pre_wall" 'BEGIN { printf "%.2f", s }')** | $(median "$W/t/pre-staged.runs" 2) | $(mib "$(median "$W/t/pre-staged.runs" 3)") MiB |"
-	echo "| \`lightable check textures/*.png\` (one run) | $(awk -v s="$(median "$W/t/pre-plain.runs" 1)" 'BEGIN { printf "%.2f", s }') | $(median "$W/t/pre-plain.runs" 2) | $(mib "$(median "$W/t/pre-plain.runs" 3)") MiB |"
-	echo "| \`lightable check --staged --threads 1\` (one run) | $(awk '{ printf "%.2f | %.2f | %.0f MiB", $1, $2 + $3, $4 / 1024 }' "$W/t/pre-one.time") |"
-	echo "| \`decode_only textures/*.png\` (one file after another, one run) | $(awk '{ printf "%.2f | %.2f | %.0f MiB", $1, $2 + $3, $4 / 1024 }' "$W/t/pre-dec.time") |"
+	echo "| decode only, 8-bit, 2 processes | $(median "$W/t/pre-dec2.runs" 1) | $(median "$W/t/pre-dec2.runs" 2) | |"
+	echo "| \`check --staged\`, first run (empty cache) | **$(median "$W/t/pre-first.runs" 1)** | $(median "$W/t/pre-first.runs" 2) | $(mib "$(median "$W/t/pre-first.runs" 3)") MiB |"
+	echo "| first run / decode | **${pre_ratio}x** | $(awk -v a="$(median "$W/t/pre-first.runs" 2)" -v b="$(median "$W/t/pre-dec2.runs" 2)" 'BEGIN { printf "%.2fx", a / b }') | |"
+	echo "| \`check --staged\`, one map changed and staged again | **$(median "$W/t/pre-one.runs" 1)** | $(median "$W/t/pre-one.runs" 2) | $(mib "$(median "$W/t/pre-one.runs" 3)") MiB |"
+	echo "| \`check --staged\`, nothing changed | $(median "$W/t/pre-cached.runs" 1) | $(median "$W/t/pre-cached.runs" 2) | $(mib "$(median "$W/t/pre-cached.runs" 3)") MiB |"
+	echo "| \`check --no-cache textures/*.png\` (the work tree, one run) | $(awk '{ printf "%.2f | %.2f | %.0f MiB", $1, $2 + $3, $4 / 1024 }' "$W/t/pre-plain.time") |"
+	echo "| \`check --staged --no-cache --threads 1\` (one run) | $(awk '{ printf "%.2f | %.2f | %.0f MiB", $1, $2 + $3, $4 / 1024 }' "$W/t/pre-1thread.time") |"
 	echo
-	echo "Target: \`check --staged\` <= 3 s on 2 cores. Its report: $pre_checked lines, ending \`$(echo "$pre_summary" | sed 's/ (rules.*//')\`."
+	echo "Targets: the first run within 1.5x of the decode; one map changed <= 0.5 s. The cache held"
+	echo "$cache_mb MB for the $staged_n maps (an entry keeps a map's findings, measurements, thumbnail and"
+	echo "heat map). The reports with and without the cache are the same, byte for byte (checked here);"
+	echo "the first run's: $pre_checked lines, ending \`$(echo "$pre_summary" | sed 's/ (rules.*//')\`."
 	echo
 	echo "### Peak memory: an ${MEM_SIZE}x$MEM_SIZE RGBA map"
 	echo

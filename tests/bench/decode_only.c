@@ -1,16 +1,19 @@
 /*
  * decode_only.c - the baseline of the check benchmarks (docs/benchmarks.md):
- * decodes images with OpenImageIO through image_read() and nothing else.
+ * decodes images with OpenImageIO and nothing else, an 8-bit file as
+ * 8-bit (image_read_8bit(): OpenImageIO's UINT8 read, no conversion to
+ * float), any other into floats; the fastest a reader of these files can
+ * be through OpenImageIO.
  *
  *   decode_only FILE...
  *
  * Linked with the tool's objects, so the process starts up as lightable
- * does (the same shared libraries to load and relocate); 'lightable check
- * FILE' against 'decode_only FILE' then isolates what the check adds to
- * reading the file.  Prints one line per file:
+ * does (the same OpenImageIO module to load, io/image_io_plugin.h);
+ * 'lightable check FILE' against 'decode_only FILE' then isolates what the
+ * check adds to reading the file.  Prints one line per file:
  *   decoded PATH WxHxC S s
- * with S the time of the image_read() call alone (monotonic clock), and
- * exits 1 when a file cannot be read.
+ * with S the time of the read call alone (monotonic clock), and exits 1
+ * when a file cannot be read.
  */
 #include <stdio.h>
 #include <time.h>
@@ -34,16 +37,21 @@ int main(int argc, char **argv)
 	}
 	for (i = 1; i < argc; i++) {
 		struct image img = { 0, 0, 0, NULL };
+		struct image_u8 img8 = { 0, 0, 0, NULL };
 		struct error err = ERROR_INIT;
 		double t0 = now(), t1;
 
-		if (image_read(argv[i], NULL, &img, NULL, &err)) {
+		if (image_read_8bit(argv[i], NULL, &img8, &img, NULL, &err)) {
 			fprintf(stderr, "decode_only: %s\n", err.msg);
 			status = 1;
 			continue;
 		}
 		t1 = now();
-		printf("decoded %s %dx%dx%d %.4f s\n", argv[i], img.width, img.height, img.channels, t1 - t0);
+		if (img8.data)
+			printf("decoded %s %dx%dx%d %.4f s\n", argv[i], img8.width, img8.height, img8.channels, t1 - t0);
+		else
+			printf("decoded %s %dx%dx%d %.4f s\n", argv[i], img.width, img.height, img.channels, t1 - t0);
+		image_u8_release(&img8);
 		image_release(&img);
 	}
 	return status;

@@ -43,7 +43,7 @@ export LIGHTABLE_DATA=${LIGHTABLE_DATA:-$BENCH_ROOT}	# the copy still finds pres
 snapshot() {
 	rm -rf "$BIN"
 	mkdir -p "$BIN/bench"
-	cp "$BUILD/lightable" "$BIN/lightable" || return 1
+	cp "$BUILD/lightable" "$BUILD/lightable-oiio.so" "$BIN/" || return 1
 	for f in "$BUILD"/bench/*; do
 		if [ -f "$f" ] && [ -x "$f" ]; then
 			cp "$f" "$BIN/bench/" || return 1
