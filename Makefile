@@ -57,7 +57,8 @@ PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson 
 # read, not at every start.
 PKG_LIBS   := $(shell pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
 OIIO_LIBS  := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
-OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null)
+# major.minor.patch, as the headers spell it (Debian's .pc says 2.4.7.1)
+OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null | cut -d. -f1-3)
 
 # One header per -dev package: a missing package is named before anything
 # compiles, not left to a missing-header error (make deps installs them).

@@ -41,10 +41,25 @@ int check_darkness(struct map_state *s, struct error *err)
 			 100.0 * m->dark_fraction, level, 100.0 * limit, 0.315 / level);
 	if (!f)
 		return err->code ? -1 : 0;
-	for (y = 0, i = 0; y < s->h; y++)	/* row by row: no division per texel */
-		for (x = 0; x < s->w; x++, i++)
-			if (is_dark(s, i, &level))
-				check_heat(s, x, y, 1.0f);
+	/*
+	 * check_heat(s, x, y, 1) for each dark texel, a thumbnail pixel's run
+	 * of a row at a time: its count added once is the same float as one
+	 * 1.0 per texel (whole numbers far below 2^24 add exactly).
+	 */
+	for (y = 0, i = 0; y < s->h; y++) {
+		float *heat = s->heat + (size_t)s->thumb_y[y] * (size_t)s->tw;
+
+		for (x = 0; x < s->w;) {
+			int tx = s->thumb_x[x], run = 0;
+
+			for (; x < s->w && s->thumb_x[x] == tx; x++, i++)
+				if (is_dark(s, i, &level)) {
+					s->flagged[i] = 1;
+					run++;
+				}
+			heat[tx] += (float)run;
+		}
+	}
 	check_regions(s, f, is_dark, &level, err);
 	return err->code ? -1 : 0;
 }

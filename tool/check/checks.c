@@ -170,20 +170,27 @@ void check_regions(struct map_state *s, struct finding *f,
 	for (y = 0; y < s->h; y++) {
 		struct cell *crow = &cells[(y / cs) * gw];
 		size_t t = (size_t)y * (size_t)s->w;
+		int cx;
 
-		for (x = 0; x < s->w; x++, t++) {
-			struct cell *c = &crow[cell_x[x]];
+		/* a row of a cell at a time, its counts in registers, not one store per texel */
+		for (cx = 0; cx < gw; cx++) {
+			int xend = (cx + 1) * cs < s->w ? (cx + 1) * cs : s->w;
+			size_t counted = 0, nmarked = 0;
 
-			hit[t] = 0;
-			if (!s->mask[t])
-				continue;
-			c->counted++;
-			if (marked(s, t, ctx)) {
-				hit[t] = 1;
-				c->marked++;
-				all_marked++;
-				bbox_add(&box, x, y);
+			for (x = cx * cs; x < xend; x++, t++) {
+				hit[t] = 0;
+				if (!s->mask[t])
+					continue;
+				counted++;
+				if (marked(s, t, ctx)) {
+					hit[t] = 1;
+					nmarked++;
+					bbox_add(&box, x, y);
+				}
 			}
+			crow[cx].counted += counted;
+			crow[cx].marked += nmarked;
+			all_marked += nmarked;
 		}
 	}
 	if (!all_marked)
