@@ -277,21 +277,33 @@ static int alpha_channel(const struct map_state *s)
 {
 	if (s->in->channel >= 0)
 		return -1;
-	if (s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < s->tex.img.channels)
+	int c = texture_channels(&s->tex);	/* bytes or floats */
+
+	if (s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < c)
 		return s->tex.info.alpha_channel;
-	if (s->tex.img.channels == 4 || s->tex.img.channels == 2)
-		return s->tex.img.channels - 1;
+	if (c == 4 || c == 2)
+		return c - 1;
 	return -1;
 }
 
-static int decode(struct map_state *s, struct error *err)
+/*
+ * The map to linear (colour) or as stored (data); with tables given, an
+ * 8-bit map whose decode is a table per channel stays bytes and *tabled
+ * says so (thumbnail_and_luminance_8bit() then decodes as it goes).
+ */
+static int decode(struct map_state *s, float (*tables)[256], int *tabled, struct error *err)
 {
 	struct texture_request req;
 	char origin[200];
+	int rc = 0;
 
 	texture_request_of(s, &req, origin, sizeof(origin));
-	if (texture_decode(s->in->color, &req, &s->tex, err))
+	if (tables)
+		rc = texture_decode_tables(s->in->color, &req, &s->tex, tables, err);
+	if (rc < 0 || (rc == 0 && texture_decode(s->in->color, &req, &s->tex, err)))
 		return -1;
+	if (tabled)
+		*tabled = rc;
 	snprintf(s->out->colorspace, sizeof(s->out->colorspace), "%s", s->tex.space);
 	if (s->tex.note[0])
 		check_file_add_finding(s->out, "decode", SEV_INFO, 0, 0, "%s", s->tex.note);
@@ -477,6 +489,24 @@ static void decode_normals(struct map_state *s)
 
 /* ---- pictures ------------------------------------------------------- */
 
+/* The thumbnail's sums to means, to display values (colour maps), clamped; frees count. */
+static int finish_thumbnail(struct map_state *s, size_t *count, struct error *err)
+{
+	struct image *t = &s->out->thumbnail;
+	int x, k;
+
+	for (x = 0; x < s->tw * s->th; x++)
+		for (k = 0; k < 3; k++)
+			t->data[3 * x + k] /= (float)(count[x] ? count[x] : 1);
+	free(count);
+	if (s->tex.is_color &&
+	    color_to_display(s->in->color, NULL, NULL, t->data, (size_t)s->tw * (size_t)s->th, 3, err))
+		return -1;
+	for (x = 0; x < s->tw * s->th * 3; x++)
+		t->data[x] = t->data[x] < 0 ? 0 : t->data[x] > 1 ? 1 : t->data[x];
+	return 0;
+}
+
 static int make_thumbnail(struct map_state *s, struct error *err)
 {
 	struct image *t = &s->out->thumbnail;
@@ -509,16 +539,59 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
 		}
 	}
-	for (x = 0; x < s->tw * s->th; x++)
-		for (k = 0; k < 3; k++)
-			t->data[3 * x + k] /= (float)(count[x] ? count[x] : 1);
-	free(count);
-	if (s->tex.is_color &&
-	    color_to_display(s->in->color, NULL, NULL, t->data, (size_t)s->tw * (size_t)s->th, 3, err))
+	return finish_thumbnail(s, count, err);
+}
+
+/*
+ * An 8-bit map without alpha whose decode is a table per channel
+ * (texture_decode_tables): its thumbnail and luminance straight from the
+ * bytes, so its float image (48 MB for a 2K RGB map, written once and
+ * read twice) never exists.  The same floats as decode(), make_thumbnail()
+ * and image_to_luminance() in turn: each texel is its table's float, summed
+ * in the same order, weighed by the same expression.
+ */
+static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[4][256], struct error *err)
+{
+	struct image *t = &s->out->thumbnail;
+	const unsigned char *p = s->tex.raw.data;
+	size_t *count = NULL, i = 0;
+	int c = s->tex.raw.channels, x, y, k;
+	const float *r = tables[0], *g = tables[c >= 3 ? 1 : 0], *b = tables[c >= 3 ? 2 : 0];
+
+	if (image_alloc(t, s->tw, s->th, 3, err))
 		return -1;
-	for (x = 0; x < s->tw * s->th * 3; x++)
-		t->data[x] = t->data[x] < 0 ? 0 : t->data[x] > 1 ? 1 : t->data[x];
-	return 0;
+	count = calloc((size_t)s->tw * (size_t)s->th, sizeof(*count));
+	s->lum = image_buffer_alloc((size_t)s->w * (size_t)s->h * sizeof(float), 0);
+	if (!count || !s->lum) {
+		free(count);
+		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+	}
+	for (y = 0; y < s->h; y++) {
+		int ty = s->thumb_y[y];
+
+		for (x = 0; x < s->w;) {
+			int tx = s->thumb_x[x], x0 = x;
+			float *q = image_at(t, tx, ty);
+			float sum[3] = { q[0], q[1], q[2] };
+
+			for (; x < s->w && s->thumb_x[x] == tx; x++, p += c, i++) {
+				float v[3] = { r[p[0]], g[p[c >= 3 ? 1 : 0]], b[p[c >= 3 ? 2 : 0]] };
+
+				for (k = 0; k < 3; k++)
+					sum[k] += v[k];	/* table floats are finite */
+				if (c >= 3)
+					s->lum[i] = s->tex.is_color ? luminance709(v[0], v[1], v[2]) :
+						    (v[0] + v[1] + v[2]) * (1.0f / 3.0f);
+				else
+					s->lum[i] = v[0];
+			}
+			for (k = 0; k < 3; k++)
+				q[k] = sum[k];
+			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
+		}
+	}
+	image_u8_release(&s->tex.raw);
+	return finish_thumbnail(s, count, err);
 }
 
 /* Heat sums to fractions of each thumbnail pixel's texels. */
@@ -644,7 +717,8 @@ static int report_unchecked(const struct check_input *in, struct check_file *out
 int check_map(const struct check_input *in, struct check_file *out, struct error *err)
 {
 	struct map_state s;
-	int i, rc = -1;
+	float tables[4][256];
+	int i, rc = -1, bytes_only, tabled = 0;
 
 	memset(&s, 0, sizeof(s));
 	s.in = in;
@@ -685,15 +759,24 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 		rc = report_unchecked(in, out, err);
 		goto cleanup;
 	}
-	if (decode(&s, err) || build_coverage(&s, err) || build_mask(&s, err) ||
-	    build_albedo_mask(&s, err) || make_thumbnail(&s, err))
+	/* no alpha, no normals, no cast: the bytes suffice (thumbnail_and_luminance_8bit) */
+	bytes_only = s.tex.raw.data && alpha_channel(&s) < 0 && in->role != MAP_NORMAL && !in->rig;
+	if (decode(&s, bytes_only ? tables : NULL, &tabled, err) || build_coverage(&s, err) ||
+	    build_mask(&s, err) || build_albedo_mask(&s, err))
 		goto cleanup;
-	if (in->rig && s.tex.is_color && check_cast_measure(&s, err))
-		goto cleanup;
-	if (in->role == MAP_NORMAL && s.tex.img.channels >= 3)
-		decode_normals(&s);
-	else
-		image_to_luminance(&s);
+	if (bytes_only && tabled) {
+		if (thumbnail_and_luminance_8bit(&s, (const float (*)[256])tables, err))
+			goto cleanup;
+	} else {
+		if (make_thumbnail(&s, err))
+			goto cleanup;
+		if (in->rig && s.tex.is_color && check_cast_measure(&s, err))
+			goto cleanup;
+		if (in->role == MAP_NORMAL && s.tex.img.channels >= 3)
+			decode_normals(&s);
+		else
+			image_to_luminance(&s);
+	}
 	for (i = 0; i < check_count; i++) {
 		if (check_table[i].run == check_hygiene)
 			continue;	/* ran on the raw values */

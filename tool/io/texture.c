@@ -279,6 +279,28 @@ int texture_decode(const struct color_config *cfg, const struct texture_request 
 	return expand_raw(tex, NULL, 0, shown(req), err) || convert_floats(cfg, tex, linear, err);
 }
 
+int texture_decode_tables(const struct color_config *cfg, const struct texture_request *req,
+			  struct texture *tex, float tables[4][256], struct error *err)
+{
+	const char *linear = color_linear_space(cfg);
+	float lut[3][256];
+	int separable = 0, ch, nc = texture_channels(tex) >= 3 ? 3 : 1;
+
+	if (!tex->raw.data || texture_channels(tex) > 4)
+		return 0;
+	if (decode_space(cfg, req, tex, err))
+		return -1;
+	for (ch = 0; ch < 4; ch++)
+		unorm8_table(tables[ch]);
+	if (!tex->is_color || !strcmp(tex->space, linear))	/* as stored */
+		return 1;
+	if (tables_8bit(cfg, tex, linear, lut, &separable, err))
+		return -1;
+	for (ch = 0; separable && ch < nc; ch++)	/* as expand_raw() takes them */
+		memcpy(tables[ch], lut[ch], sizeof(lut[ch]));
+	return separable;
+}
+
 int texture_load(const struct color_config *cfg, const struct texture_request *req,
 		 struct texture *tex, struct error *err)
 {

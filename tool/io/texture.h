@@ -72,6 +72,18 @@ int texture_height(const struct texture *tex);
 int texture_channels(const struct texture *tex);
 int texture_decode(const struct color_config *cfg, const struct texture_request *req,
 		   struct texture *tex, struct error *err);
+/*
+ * For a map still in bytes (texture_read_stored): its decode as one table
+ * per channel, tables[ch][k] the float texture_decode() gives byte k of
+ * channel ch, the bytes left as they are, so a caller can decode and use
+ * a texel in one pass.  1 with the tables filled (and tex->space and
+ * is_color set as texture_decode() sets them) when the decode is one
+ * table per channel: a data map, a linear one, a separable conversion; 0
+ * when it is not or the map is not in bytes (use texture_decode()); -1 on
+ * error.
+ */
+int texture_decode_tables(const struct color_config *cfg, const struct texture_request *req,
+			  struct texture *tex, float tables[4][256], struct error *err);
 /* texture_read_stored then texture_decode. */
 int texture_load(const struct color_config *cfg, const struct texture_request *req,
 		 struct texture *tex, struct error *err);
