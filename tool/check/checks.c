@@ -136,16 +136,34 @@ static size_t counted_in(const struct map_state *s, int x0, int y0, int x1, int 
 	return counted;
 }
 
+/* The texels marked(s, i, ctx) marks, as bytes (only texels that matter are asked). */
 void check_regions(struct map_state *s, struct finding *f,
 		   int (*marked)(const struct map_state *s, size_t i, const void *ctx), const void *ctx,
 		   struct error *err)
 {
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+	uint8_t *hit;
+
+	if (!f)
+		return;
+	hit = malloc(n);	/* marked() once per texel: it is the caller's test, maybe not cheap */
+	if (!hit) {
+		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+		return;
+	}
+	for (i = 0; i < n; i++)
+		hit[i] = s->mask[i] && marked(s, i, ctx);
+	check_regions_marked(s, f, hit, err);
+	free(hit);
+}
+
+void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t *hit, struct error *err)
+{
 	int side = s->w > s->h ? s->w : s->h, cs = (side + REGION_CELLS - 1) / REGION_CELLS;
 	int gw, gh, ncells, nlabels = 0, i, k, x, y;
-	size_t n = (size_t)s->w * (size_t)s->h, all_marked = 0, in_box;
+	size_t all_marked = 0, in_box;
 	struct cell *cells;
-	int *stack, *cell_x = NULL;
-	uint8_t *hit = NULL;
+	int *stack;
 	struct finding_region *found;
 	struct bbox box;
 
@@ -158,35 +176,34 @@ void check_regions(struct map_state *s, struct finding *f,
 	cells = calloc((size_t)ncells, sizeof(*cells));
 	stack = malloc((size_t)ncells * sizeof(*stack));
 	found = calloc((size_t)ncells, sizeof(*found));
-	hit = malloc(n);	/* marked() once per texel: it is the caller's test, maybe not cheap */
-	cell_x = malloc((size_t)s->w * sizeof(*cell_x));
-	if (!cells || !stack || !found || !hit || !cell_x) {
+	if (!cells || !stack || !found) {
 		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 		goto cleanup;
 	}
-	for (x = 0; x < s->w; x++)
-		cell_x[x] = x / cs;
 	bbox_init(&box);
 	for (y = 0; y < s->h; y++) {
 		struct cell *crow = &cells[(y / cs) * gw];
-		size_t t = (size_t)y * (size_t)s->w;
+		const uint8_t *mrow = s->mask + (size_t)y * (size_t)s->w, *hrow = hit + (size_t)y * (size_t)s->w;
 		int cx;
 
 		/* a row of a cell at a time, its counts in registers, not one store per texel */
 		for (cx = 0; cx < gw; cx++) {
-			int xend = (cx + 1) * cs < s->w ? (cx + 1) * cs : s->w;
+			int x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w, first = -1, last = -1;
 			size_t counted = 0, nmarked = 0;
 
-			for (x = cx * cs; x < xend; x++, t++) {
-				hit[t] = 0;
-				if (!s->mask[t])
-					continue;
-				counted++;
-				if (marked(s, t, ctx)) {
-					hit[t] = 1;
-					nmarked++;
-					bbox_add(&box, x, y);
-				}
+			for (x = x0; x < xend; x++) {
+				counted += mrow[x] != 0;
+				nmarked += hrow[x] != 0;
+			}
+			for (x = x0; nmarked && x < xend && first < 0; x++)
+				if (hrow[x])
+					first = x;
+			for (x = xend - 1; nmarked && x >= x0 && last < 0; x--)
+				if (hrow[x])
+					last = x;
+			if (nmarked) {
+				bbox_add(&box, first, y);
+				bbox_add(&box, last, y);
 			}
 			crow[cx].counted += counted;
 			crow[cx].marked += nmarked;
@@ -213,7 +230,7 @@ void check_regions(struct map_state *s, struct finding *f,
 		size_t t = (size_t)y * (size_t)s->w + (size_t)box.x0;
 
 		for (x = box.x0; x <= box.x1; x++, t++) {
-			int label = crow[cell_x[x]].label;
+			int label = crow[x / cs].label;
 			struct finding_region *r;
 
 			if (label < 0 || !hit[t])
@@ -240,8 +257,6 @@ cleanup:
 	free(cells);
 	free(stack);
 	free(found);
-	free(hit);
-	free(cell_x);
 }
 
 /* ---- decoding ------------------------------------------------------- */

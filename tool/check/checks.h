@@ -149,6 +149,9 @@ void check_region(struct finding *f, const struct bbox *b);
 void check_regions(struct map_state *s, struct finding *f,
 		   int (*marked)(const struct map_state *s, size_t i, const void *ctx), const void *ctx,
 		   struct error *err);
+/* The same from a byte per texel (nonzero: marked; only texels that matter may be). */
+void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t *marked,
+			  struct error *err);
 
 /* The AO plane at the map's size: the companion map, else a quick bake. */
 int check_ao_plane(struct map_state *s, struct error *err);
