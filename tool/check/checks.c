@@ -227,19 +227,31 @@ void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t 
 	}
 	for (y = box.y0; nlabels && y <= box.y1; y++) {	/* every marked texel is inside the box */
 		const struct cell *crow = &cells[(y / cs) * gw];
-		size_t t = (size_t)y * (size_t)s->w + (size_t)box.x0;
+		const uint8_t *hrow = hit + (size_t)y * (size_t)s->w;
+		int cx;
 
-		for (x = box.x0; x <= box.x1; x++, t++) {
-			int label = crow[x / cs].label;
+		/* a cell's run of the row at a time: one label, counted in registers */
+		for (cx = box.x0 / cs; cx <= box.x1 / cs; cx++) {
+			int label = crow[cx].label, x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w;
+			int first = -1, last = -1;
+			size_t texels = 0;
 			struct finding_region *r;
 
-			if (label < 0 || !hit[t])
+			if (label < 0)
+				continue;
+			for (x = x0; x < xend; x++)
+				if (hrow[x]) {
+					texels++;
+					first = first < 0 ? x : first;
+					last = x;
+				}
+			if (!texels)
 				continue;
 			r = &found[label];
-			r->texels++;
-			r->x0 = x < r->x0 ? x : r->x0;
+			r->texels += texels;
+			r->x0 = first < r->x0 ? first : r->x0;
 			r->y0 = y < r->y0 ? y : r->y0;
-			r->x1 = x > r->x1 ? x : r->x1;
+			r->x1 = last > r->x1 ? last : r->x1;
 			r->y1 = y > r->y1 ? y : r->y1;
 		}
 	}
