@@ -468,6 +468,11 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo "\`.git/lightable/cache\` takes the entry and needs no blob. *decode, 2 processes*: \`decode_only\`"
 	echo "(OpenImageIO's 8-bit read, no conversion to float) on every other file, two processes at once."
 	echo "The four runs took turns, $PRE_REPEAT times; medians. Load average $pre_load0 before, $pre_load1 after."
+	# a 1-minute load above the core count: other processes had the cores part of the time
+	if awk -v l="${pre_load1%% *}" -v n="$(nproc)" 'BEGIN { exit !(l > n) }'; then
+		echo "That is more than the $(nproc) cores: other processes ran meanwhile, so every wall time here is"
+		echo "longer than on an idle machine; the CPU column (user + system) compares the work done."
+	fi
 	echo
 	echo "| run | wall s | CPU s | max RSS |"
 	echo "|---|---:|---:|---:|"
