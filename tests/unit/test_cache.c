@@ -231,8 +231,10 @@ static void corrupt_entries_are_misses_and_rewritten(void)
 	CHECK(same_result(&f, &back));
 	check_file_release(&back);
 	good = read_bytes(entry, &n);
-	CHECK(good && n > 1000);
-	if (!good) {
+	/* the flips below go 5000 bytes before the end: a real entry is ~1 MB (thumbnail and heat map) */
+	CHECK(good && n > 5000);
+	if (!good || n <= 5000) {
+		free(good);
 		check_file_release(&f);
 		scratch_close();
 		return;
