@@ -10,6 +10,10 @@
  * with defrag = madvise, the Debian default, only madvised areas get
  * huge pages compacted for them on fault), 512 times fewer faults.  Where
  * the kernel has no transparent huge pages the advice is a no-op.
+ * Measured on that pre-commit (`check --staged --no-cache`, this build
+ * and one without the madvise, 3 runs each in turns, load average 9 on
+ * 2 cores; GNU time, medians): 8.5 s CPU with it, 9.0 s without; system
+ * time 1.3 s against 1.7 s; 222 thousand minor faults against 450.
  */
 #define _GNU_SOURCE
 #include <stdint.h>
