@@ -8,7 +8,7 @@
 # emptied or swapped are ignored and written again; where entries live
 # (.git/lightable/cache inside a repository, $XDG_CACHE_HOME/lightable
 # outside); --staged keyed by the staged blob, so a changed map is checked
-# again and the others are not.
+# again and the others are not; three runs at once filling one cache.
 . "$LIGHTABLE_ROOT/tests/cli/lib.sh"
 
 unset GIT_DIR GIT_INDEX_FILE GIT_WORK_TREE GIT_PREFIX
@@ -140,6 +140,27 @@ printf '[rule tweak]\nmatch = *\ndarkness.level = 0.02\n' >tweak.rules
 (cd set && "$L" check --rules ../tweak.rules dark_col.png >../t2.txt 2>&1)
 check "a rule file over the defaults is a new key, and its result the --no-cache one" \
 	sh -c "cmp -s t1.txt t2.txt && grep -q 'tweak.rules' t2.txt"
+
+# -- runs at once: one cache, several writers -------------------------------------
+# each entry is written to a temporary file and renamed (check/cache.c), so
+# three runs filling the same folder at once leave whole entries only: the
+# run after them finds every one valid and replaces none (the same inodes)
+conc() { # OPTIONS...: a check of part of the set against the cache in conc/
+	(cd set && XDG_CACHE_HOME="$top/conc" "$L" check "$@" bottle.asset inf_col.exr odd_col.png dark_col.png 2>&1
+	echo "status $?")
+}
+conc --no-cache >c_plain.txt
+for k in 1 2 3; do conc >"c_$k.txt" & done
+wait
+ls -i conc/lightable | sort >c_inodes1.txt
+conc >c_read.txt
+ls -i conc/lightable | sort >c_inodes2.txt
+check "three runs at once filling one cache each report as --no-cache does" \
+	sh -c 'cmp -s c_plain.txt c_1.txt && cmp -s c_plain.txt c_2.txt && cmp -s c_plain.txt c_3.txt'
+check "they leave whole entries and no temporary file" \
+	sh -c "[ \$(grep -c . c_inodes1.txt) -ge 4 ] && ! grep -q tmp c_inodes1.txt"
+check "the run after them reads every entry: the same report, no entry written again" \
+	sh -c 'cmp -s c_plain.txt c_read.txt && cmp -s c_inodes1.txt c_inodes2.txt'
 
 # -- --staged: entries in .git/lightable/cache, keyed by the staged blob -------------
 mkdir repo && cd repo && git init -q . && mkdir textures
