@@ -67,19 +67,6 @@ struct finding *check_report(struct map_state *s, const char *name, enum rule_pa
 	return f;
 }
 
-void check_heat(struct map_state *s, int x, int y, float weight)
-{
-	int tx, ty;
-
-	if (!s->heat)
-		return;
-	if (s->flagged && weight > 0)
-		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
-	tx = (int)((long long)x * s->tw / s->w);
-	ty = (int)((long long)y * s->th / s->h);
-	s->heat[(size_t)ty * (size_t)s->tw + (size_t)tx] += weight;
-}
-
 void check_region(struct finding *f, const struct bbox *b)
 {
 	if (!f || b->x0 > b->x1)
@@ -134,13 +121,47 @@ static int compare_regions(const void *a, const void *b)
 	return x->texels < y->texels ? 1 : x->texels > y->texels ? -1 : 0;
 }
 
+/* The texels that matter inside box b. */
+static size_t counted_in(const struct map_state *s, int x0, int y0, int x1, int y1)
+{
+	size_t counted = 0;
+	int x, y;
+
+	for (y = y0; y <= y1; y++) {
+		const uint8_t *row = s->mask + (size_t)y * (size_t)s->w;
+
+		for (x = x0; x <= x1; x++)
+			counted += row[x] != 0;
+	}
+	return counted;
+}
+
+/* The texels marked(s, i, ctx) marks, as bytes (only texels that matter are asked). */
 void check_regions(struct map_state *s, struct finding *f,
 		   int (*marked)(const struct map_state *s, size_t i, const void *ctx), const void *ctx,
 		   struct error *err)
 {
+	size_t i, n = (size_t)s->w * (size_t)s->h;
+	uint8_t *hit;
+
+	if (!f)
+		return;
+	hit = malloc(n);	/* marked() once per texel: it is the caller's test, maybe not cheap */
+	if (!hit) {
+		error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+		return;
+	}
+	for (i = 0; i < n; i++)
+		hit[i] = s->mask[i] && marked(s, i, ctx);
+	check_regions_marked(s, f, hit, err);
+	free(hit);
+}
+
+void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t *hit, struct error *err)
+{
 	int side = s->w > s->h ? s->w : s->h, cs = (side + REGION_CELLS - 1) / REGION_CELLS;
-	int gw, gh, ncells, nlabels = 0, i, k;
-	size_t t, n = (size_t)s->w * (size_t)s->h, all_marked = 0, in_box = 0;
+	int gw, gh, ncells, nlabels = 0, i, k, x, y;
+	size_t all_marked = 0, in_box;
 	struct cell *cells;
 	int *stack;
 	struct finding_region *found;
@@ -160,28 +181,40 @@ void check_regions(struct map_state *s, struct finding *f,
 		goto cleanup;
 	}
 	bbox_init(&box);
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-		struct cell *c = &cells[(y / cs) * gw + x / cs];
+	for (y = 0; y < s->h; y++) {
+		struct cell *crow = &cells[(y / cs) * gw];
+		const uint8_t *mrow = s->mask + (size_t)y * (size_t)s->w, *hrow = hit + (size_t)y * (size_t)s->w;
+		int cx;
 
-		if (!s->mask[t])
-			continue;
-		c->counted++;
-		if (marked(s, t, ctx)) {
-			c->marked++;
-			all_marked++;
-			bbox_add(&box, x, y);
+		/* a row of a cell at a time, its counts in registers, not one store per texel */
+		for (cx = 0; cx < gw; cx++) {
+			int x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w, first = -1, last = -1;
+			size_t counted = 0, nmarked = 0;
+
+			for (x = x0; x < xend; x++) {
+				counted += mrow[x] != 0;
+				nmarked += hrow[x] != 0;
+			}
+			for (x = x0; nmarked && x < xend && first < 0; x++)
+				if (hrow[x])
+					first = x;
+			for (x = xend - 1; nmarked && x >= x0 && last < 0; x--)
+				if (hrow[x])
+					last = x;
+			if (nmarked) {
+				bbox_add(&box, first, y);
+				bbox_add(&box, last, y);
+			}
+			crow[cx].counted += counted;
+			crow[cx].marked += nmarked;
+			all_marked += nmarked;
 		}
 	}
 	if (!all_marked)
 		goto cleanup;
 	check_region(f, &box);
 	f->region_texels = all_marked;
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-
-		in_box += s->mask[t] && x >= box.x0 && x <= box.x1 && y >= box.y0 && y <= box.y1;
-	}
+	in_box = counted_in(s, box.x0, box.y0, box.x1, box.y1);
 	f->region_fraction = in_box ? (double)all_marked / (double)in_box : NAN;
 	for (i = 0; i < ncells; i++)
 		cells[i].label = cells[i].counted && 2 * cells[i].marked >= cells[i].counted ? -1 : -2;
@@ -192,31 +225,42 @@ void check_regions(struct map_state *s, struct finding *f,
 		found[k].x0 = found[k].y0 = 1 << 30;
 		found[k].x1 = found[k].y1 = -1;
 	}
-	for (t = 0; t < n; t++) {
-		int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-		int label = cells[(y / cs) * gw + x / cs].label;
-		struct finding_region *r;
+	for (y = box.y0; nlabels && y <= box.y1; y++) {	/* every marked texel is inside the box */
+		const struct cell *crow = &cells[(y / cs) * gw];
+		const uint8_t *hrow = hit + (size_t)y * (size_t)s->w;
+		int cx;
 
-		if (label < 0 || !s->mask[t] || !marked(s, t, ctx))
-			continue;
-		r = &found[label];
-		r->texels++;
-		r->x0 = x < r->x0 ? x : r->x0;
-		r->y0 = y < r->y0 ? y : r->y0;
-		r->x1 = x > r->x1 ? x : r->x1;
-		r->y1 = y > r->y1 ? y : r->y1;
+		/* a cell's run of the row at a time: one label, counted in registers */
+		for (cx = box.x0 / cs; cx <= box.x1 / cs; cx++) {
+			int label = crow[cx].label, x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w;
+			int first = -1, last = -1;
+			size_t texels = 0;
+			struct finding_region *r;
+
+			if (label < 0)
+				continue;
+			for (x = x0; x < xend; x++)
+				if (hrow[x]) {
+					texels++;
+					first = first < 0 ? x : first;
+					last = x;
+				}
+			if (!texels)
+				continue;
+			r = &found[label];
+			r->texels += texels;
+			r->x0 = first < r->x0 ? first : r->x0;
+			r->y0 = y < r->y0 ? y : r->y0;
+			r->x1 = last > r->x1 ? last : r->x1;
+			r->y1 = y > r->y1 ? y : r->y1;
+		}
 	}
 	qsort(found, (size_t)nlabels, sizeof(*found), compare_regions);
 	f->nregions = nlabels < FINDING_REGIONS_MAX ? nlabels : FINDING_REGIONS_MAX;
 	for (k = 0; k < f->nregions; k++) {
 		struct finding_region *r = &found[k];
-		size_t counted = 0;
+		size_t counted = counted_in(s, r->x0, r->y0, r->x1, r->y1);
 
-		for (t = 0; t < n; t++) {
-			int x = (int)(t % (size_t)s->w), y = (int)(t / (size_t)s->w);
-
-			counted += s->mask[t] && x >= r->x0 && x <= r->x1 && y >= r->y0 && y <= r->y1;
-		}
 		r->fraction = counted ? (double)r->texels / (double)counted : NAN;
 		f->regions[k] = *r;
 		f->regions_share += (double)r->texels / (double)all_marked;
@@ -260,21 +304,33 @@ static int alpha_channel(const struct map_state *s)
 {
 	if (s->in->channel >= 0)
 		return -1;
-	if (s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < s->tex.img.channels)
+	int c = texture_channels(&s->tex);	/* bytes or floats */
+
+	if (s->tex.info.alpha_channel >= 0 && s->tex.info.alpha_channel < c)
 		return s->tex.info.alpha_channel;
-	if (s->tex.img.channels == 4 || s->tex.img.channels == 2)
-		return s->tex.img.channels - 1;
+	if (c == 4 || c == 2)
+		return c - 1;
 	return -1;
 }
 
-static int decode(struct map_state *s, struct error *err)
+/*
+ * The map to linear (colour) or as stored (data); with tables given, an
+ * 8-bit map whose decode is a table per channel stays bytes and *tabled
+ * says so (thumbnail_and_luminance_8bit() then decodes as it goes).
+ */
+static int decode(struct map_state *s, float (*tables)[256], int *tabled, struct error *err)
 {
 	struct texture_request req;
 	char origin[200];
+	int rc = 0;
 
 	texture_request_of(s, &req, origin, sizeof(origin));
-	if (texture_decode(s->in->color, &req, &s->tex, err))
+	if (tables)
+		rc = texture_decode_tables(s->in->color, &req, &s->tex, tables, err);
+	if (rc < 0 || (rc == 0 && texture_decode(s->in->color, &req, &s->tex, err)))
 		return -1;
+	if (tabled)
+		*tabled = rc;
 	snprintf(s->out->colorspace, sizeof(s->out->colorspace), "%s", s->tex.space);
 	if (s->tex.note[0])
 		check_file_add_finding(s->out, "decode", SEV_INFO, 0, 0, "%s", s->tex.note);
@@ -340,7 +396,7 @@ static int build_coverage(struct map_state *s, struct error *err)
 
 static int build_mask(struct map_state *s, struct error *err)
 {
-	size_t i, n = (size_t)s->w * (size_t)s->h;
+	size_t i, n = (size_t)s->w * (size_t)s->h, kept = 0;
 	int a = alpha_channel(s), c = s->tex.img.channels;
 
 	s->mask = malloc(n);
@@ -351,8 +407,11 @@ static int build_mask(struct map_state *s, struct error *err)
 	if (a >= 0 && s->tex.is_color)
 		for (i = 0; i < n && !s->alpha_used; i++)
 			s->alpha_used = s->tex.img.data[i * (size_t)c + (size_t)a] < 0.999f;
-	s->nmask = 0;
-	for (i = 0; i < n; i++) {
+	if (!s->alpha_used && !s->coverage) {
+		memset(s->mask, 1, n);
+		kept = n;
+	}
+	for (i = 0; kept < n && i < n; i++) {	/* kept, a local: the byte stores may alias s */
 		int keep = 1;
 
 		if (s->alpha_used)
@@ -360,8 +419,9 @@ static int build_mask(struct map_state *s, struct error *err)
 		if (s->coverage)
 			keep = keep && s->coverage[i];
 		s->mask[i] = (uint8_t)keep;
-		s->nmask += (size_t)keep;
+		kept += (size_t)keep;
 	}
+	s->nmask = kept;
 	if (s->nmask == 0) {
 		check_file_add_finding(s->out, "coverage", SEV_INFO, 0, 0,
 				       "no texel is opaque%s; every texel counted",
@@ -456,6 +516,24 @@ static void decode_normals(struct map_state *s)
 
 /* ---- pictures ------------------------------------------------------- */
 
+/* The thumbnail's sums to means, to display values (colour maps), clamped; frees count. */
+static int finish_thumbnail(struct map_state *s, size_t *count, struct error *err)
+{
+	struct image *t = &s->out->thumbnail;
+	int x, k;
+
+	for (x = 0; x < s->tw * s->th; x++)
+		for (k = 0; k < 3; k++)
+			t->data[3 * x + k] /= (float)(count[x] ? count[x] : 1);
+	free(count);
+	if (s->tex.is_color &&
+	    color_to_display(s->in->color, NULL, NULL, t->data, (size_t)s->tw * (size_t)s->th, 3, err))
+		return -1;
+	for (x = 0; x < s->tw * s->th * 3; x++)
+		t->data[x] = t->data[x] < 0 ? 0 : t->data[x] > 1 ? 1 : t->data[x];
+	return 0;
+}
+
 static int make_thumbnail(struct map_state *s, struct error *err)
 {
 	struct image *t = &s->out->thumbnail;
@@ -468,30 +546,79 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 	if (!count)
 		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 	for (y = 0; y < s->h; y++) {
-		int ty = (int)((long long)y * s->th / s->h);
+		int ty = s->thumb_y[y];
+		const float *p = image_at(&s->tex.img, 0, y);
 
-		for (x = 0; x < s->w; x++) {
-			int tx = (int)((long long)x * s->tw / s->w);
-			const float *p = image_at(&s->tex.img, x, y);
+		for (x = 0; x < s->w;) {
+			int tx = s->thumb_x[x], x0 = x;
 			float *q = image_at(t, tx, ty);
+			/* the run of texels of this thumbnail pixel, summed in registers in
+			 * the same order as one q[k] += v per texel (the same floats) */
+			float sum[3] = { q[0], q[1], q[2] };
 
-			for (k = 0; k < 3; k++) {
-				float v = p[c >= 3 ? k : 0];
-				q[k] += isfinite(v) ? v : 0.0f;
-			}
-			count[(size_t)ty * (size_t)s->tw + (size_t)tx]++;
+			for (; x < s->w && s->thumb_x[x] == tx; x++, p += c)
+				for (k = 0; k < 3; k++) {
+					float v = p[c >= 3 ? k : 0];
+					sum[k] += isfinite(v) ? v : 0.0f;
+				}
+			for (k = 0; k < 3; k++)
+				q[k] = sum[k];
+			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
 		}
 	}
-	for (x = 0; x < s->tw * s->th; x++)
-		for (k = 0; k < 3; k++)
-			t->data[3 * x + k] /= (float)(count[x] ? count[x] : 1);
-	free(count);
-	if (s->tex.is_color &&
-	    color_to_display(s->in->color, NULL, NULL, t->data, (size_t)s->tw * (size_t)s->th, 3, err))
+	return finish_thumbnail(s, count, err);
+}
+
+/*
+ * An 8-bit map without alpha whose decode is a table per channel
+ * (texture_decode_tables): its thumbnail and luminance straight from the
+ * bytes, so its float image (48 MB for a 2K RGB map, written once and
+ * read twice) never exists.  The same floats as decode(), make_thumbnail()
+ * and image_to_luminance() in turn: each texel is its table's float, summed
+ * in the same order, weighed by the same expression.
+ */
+static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[4][256], struct error *err)
+{
+	struct image *t = &s->out->thumbnail;
+	const unsigned char *p = s->tex.raw.data;
+	size_t *count = NULL, i = 0;
+	int c = s->tex.raw.channels, x, y, k;
+	const float *r = tables[0], *g = tables[c >= 3 ? 1 : 0], *b = tables[c >= 3 ? 2 : 0];
+
+	if (image_alloc(t, s->tw, s->th, 3, err))
 		return -1;
-	for (x = 0; x < s->tw * s->th * 3; x++)
-		t->data[x] = t->data[x] < 0 ? 0 : t->data[x] > 1 ? 1 : t->data[x];
-	return 0;
+	count = calloc((size_t)s->tw * (size_t)s->th, sizeof(*count));
+	s->lum = image_buffer_alloc((size_t)s->w * (size_t)s->h * sizeof(float), 0);
+	if (!count || !s->lum) {
+		free(count);
+		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+	}
+	for (y = 0; y < s->h; y++) {
+		int ty = s->thumb_y[y];
+
+		for (x = 0; x < s->w;) {
+			int tx = s->thumb_x[x], x0 = x;
+			float *q = image_at(t, tx, ty);
+			float sum[3] = { q[0], q[1], q[2] };
+
+			for (; x < s->w && s->thumb_x[x] == tx; x++, p += c, i++) {
+				float v[3] = { r[p[0]], g[p[c >= 3 ? 1 : 0]], b[p[c >= 3 ? 2 : 0]] };
+
+				for (k = 0; k < 3; k++)
+					sum[k] += v[k];	/* table floats are finite */
+				if (c >= 3)
+					s->lum[i] = s->tex.is_color ? luminance709(v[0], v[1], v[2]) :
+						    (v[0] + v[1] + v[2]) * (1.0f / 3.0f);
+				else
+					s->lum[i] = v[0];
+			}
+			for (k = 0; k < 3; k++)
+				q[k] = sum[k];
+			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
+		}
+	}
+	image_u8_release(&s->tex.raw);
+	return finish_thumbnail(s, count, err);
 }
 
 /* Heat sums to fractions of each thumbnail pixel's texels. */
@@ -547,10 +674,10 @@ static int read_map(struct map_state *s, struct error *err)
 	char origin[200];
 
 	texture_request_of(s, &req, origin, sizeof(origin));
-	if (texture_read(&req, &s->tex, err))
+	if (texture_read_stored(&req, &s->tex, err))	/* an 8-bit map stays bytes until decode() */
 		return -1;
-	s->w = s->tex.img.width;
-	s->h = s->tex.img.height;
+	s->w = texture_width(&s->tex);
+	s->h = texture_height(&s->tex);
 	s->out->width = s->w;
 	s->out->height = s->h;
 	s->out->channels = s->tex.info.channels;
@@ -569,6 +696,9 @@ static void release_state(struct map_state *s)
 	free(s->coverage);
 	free(s->ao);
 	free(s->heat);
+	free(s->thumb_x);
+	free(s->thumb_y);
+	s->thumb_x = s->thumb_y = NULL;
 	s->lum = s->ao = s->heat = s->normals = NULL;
 	s->mask = s->coverage = s->albedo_mask = s->flagged = NULL;
 }
@@ -614,7 +744,8 @@ static int report_unchecked(const struct check_input *in, struct check_file *out
 int check_map(const struct check_input *in, struct check_file *out, struct error *err)
 {
 	struct map_state s;
-	int i, rc = -1;
+	float tables[4][256];
+	int i, rc = -1, bytes_only, tabled = 0;
 
 	memset(&s, 0, sizeof(s));
 	s.in = in;
@@ -639,25 +770,40 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 		s.th = 1;
 	s.heat = calloc((size_t)s.tw * (size_t)s.th, sizeof(float));
 	s.flagged = calloc((size_t)s.w * (size_t)s.h, 1);
-	if (!s.heat || !s.flagged) {
+	s.thumb_x = malloc((size_t)s.w * sizeof(int));
+	s.thumb_y = malloc((size_t)s.h * sizeof(int));
+	if (!s.heat || !s.flagged || !s.thumb_x || !s.thumb_y) {
 		error_set(err, ERR_NOMEM, "'%s': out of memory", in->display);
 		goto cleanup;
 	}
+	for (i = 0; i < s.w; i++)	/* the thumbnail cell of a texel, once, not a division per texel */
+		s.thumb_x[i] = (int)((long long)i * s.tw / s.w);
+	for (i = 0; i < s.h; i++)
+		s.thumb_y[i] = (int)((long long)i * s.th / s.h);
 	if (check_hygiene(&s, err))
 		goto cleanup;
 	if (in->role == MAP_ROLE_NONE) {	/* not checked: hygiene only */
 		rc = report_unchecked(in, out, err);
 		goto cleanup;
 	}
-	if (decode(&s, err) || build_coverage(&s, err) || build_mask(&s, err) ||
-	    build_albedo_mask(&s, err) || make_thumbnail(&s, err))
+	/* no alpha, no normals, no cast: the bytes suffice (thumbnail_and_luminance_8bit) */
+	bytes_only = s.tex.raw.data && alpha_channel(&s) < 0 && in->role != MAP_NORMAL && !in->rig;
+	if (decode(&s, bytes_only ? tables : NULL, &tabled, err) || build_coverage(&s, err) ||
+	    build_mask(&s, err) || build_albedo_mask(&s, err))
 		goto cleanup;
-	if (in->rig && s.tex.is_color && check_cast_measure(&s, err))
-		goto cleanup;
-	if (in->role == MAP_NORMAL && s.tex.img.channels >= 3)
-		decode_normals(&s);
-	else
-		image_to_luminance(&s);
+	if (bytes_only && tabled) {
+		if (thumbnail_and_luminance_8bit(&s, (const float (*)[256])tables, err))
+			goto cleanup;
+	} else {
+		if (make_thumbnail(&s, err))
+			goto cleanup;
+		if (in->rig && s.tex.is_color && check_cast_measure(&s, err))
+			goto cleanup;
+		if (in->role == MAP_NORMAL && s.tex.img.channels >= 3)
+			decode_normals(&s);
+		else
+			image_to_luminance(&s);
+	}
 	for (i = 0; i < check_count; i++) {
 		if (check_table[i].run == check_hygiene)
 			continue;	/* ran on the raw values */

@@ -95,6 +95,7 @@ struct map_state {
 	float *normals;			/* decoded normal map, 3 * w * h, or NULL */
 	float *heat;			/* thumbnail-size sums of flagged texels */
 	int tw, th;			/* thumbnail size */
+	int *thumb_x, *thumb_y;		/* the thumbnail column of texel column x (w), row of row y (h) */
 };
 
 /* The checks, in report order. */
@@ -117,8 +118,15 @@ int check_enabled(const struct rule_values *v, const char *check);
 struct finding *check_report(struct map_state *s, const char *name, enum rule_param limit,
 			     double value, double threshold, struct error *err,
 			     const char *fmt, ...) __attribute__((format(printf, 7, 8)));
-/* Marks texel (x, y) in the heat map. */
-void check_heat(struct map_state *s, int x, int y, float weight);
+/* Marks texel (x, y) in the heat map (inline: the checks call it per texel). */
+static inline void check_heat(struct map_state *s, int x, int y, float weight)
+{
+	if (!s->heat)
+		return;
+	if (s->flagged && weight > 0)
+		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
+	s->heat[(size_t)s->thumb_y[y] * (size_t)s->tw + (size_t)s->thumb_x[x]] += weight;
+}
 /* A bounding box grown texel by texel; empty when x0 > x1. */
 struct bbox { int x0, y0, x1, y1; };
 static inline void bbox_init(struct bbox *b) { b->x0 = b->y0 = 1 << 30; b->x1 = b->y1 = -1; }
@@ -141,6 +149,9 @@ void check_region(struct finding *f, const struct bbox *b);
 void check_regions(struct map_state *s, struct finding *f,
 		   int (*marked)(const struct map_state *s, size_t i, const void *ctx), const void *ctx,
 		   struct error *err);
+/* The same from a byte per texel (nonzero: marked; only texels that matter may be). */
+void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t *marked,
+			  struct error *err);
 
 /* The AO plane at the map's size: the companion map, else a quick bake. */
 int check_ao_plane(struct map_state *s, struct error *err);

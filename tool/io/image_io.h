@@ -47,6 +47,22 @@ int image_read_info(const char *path, const struct image_read_options *opt,
 int image_read(const char *path, const struct image_read_options *opt,
 	       struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
 
+/* An 8-bit file's samples as stored: interleaved bytes, row 0 on top. */
+struct image_u8 {
+	int width, height, channels;
+	unsigned char *data;
+};
+
+/*
+ * The same read, without OpenImageIO's conversion to float for a file
+ * of 8-bit unsigned samples: those land in img8 as stored (img stays
+ * empty); any other file is read into img as image_read() reads it.  Both
+ * are overwritten (pass fresh or released ones) and empty on failure.
+ */
+int image_read_8bit(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+		    struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
+void image_u8_release(struct image_u8 *img) LT_NOEXCEPT;	/* NULL-safe, idempotent */
+
 struct image_meta {
 	const char *name;	/* e.g. "lightable:samples" or "ImageDescription" */
 	const char *value;
@@ -169,8 +185,19 @@ int image_read_meta(const char *path, const char *name, char *out, size_t outsiz
 int image_resize(const struct image *src, int width, int height, const char *filter,
 		 struct image *dst, struct error *err) LT_NOEXCEPT;
 
-/* "OpenImageIO 2.4.7" for --version. */
+/* "OpenImageIO 2.4.7" for --version: the version built against. */
 const char *image_io_version(void) LT_NOEXCEPT;
+
+/*
+ * The OpenImageIO module (image_io_plugin.h) is loaded by the first call
+ * that reads or writes an image.  image_io_load() loads it now (0, or -1
+ * with why); image_io_preload() starts loading it on another thread, so
+ * that a command which will read images can do other work meanwhile.
+ */
+int image_io_load(struct error *err) LT_NOEXCEPT;
+void image_io_preload(void) LT_NOEXCEPT;
+/* 1 while a preload is still loading: the process should then leave with _exit(). */
+int image_io_loading(void) LT_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -101,8 +101,10 @@
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "image_io.h"
+#include "image_io_plugin.h"
 #include "shim.hh"
 #include "../core/fsutil.h"
 
@@ -175,50 +177,25 @@ struct png_layout {
 	std::string problem;	/* why not complete */
 };
 
-/*
- * CRC-32 of PNG chunks (PNG spec, 5.5 "CRC algorithm"): the reflected
- * polynomial 0xEDB88320, register preset to all ones and inverted at the end.
- */
-std::array<uint32_t, 256> crc_table()
-{
-	std::array<uint32_t, 256> table;
-
-	for (uint32_t k = 0; k < 256; k++) {
-		uint32_t c = k;
-
-		for (int b = 0; b < 8; b++)
-			c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-		table[k] = c;
-	}
-	return table;
-}
-
-uint32_t crc_update(uint32_t crc, const unsigned char *p, size_t n)
-{
-	static const std::array<uint32_t, 256> table = crc_table();	/* C++11: initialised once, thread-safe */
-
-	for (size_t i = 0; i < n; i++)
-		crc = table[(crc ^ p[i]) & 0xff] ^ (crc >> 8);
-	return crc;
-}
-
 /* The CRC of a chunk's type and data, read from f at its data. */
 bool chunk_crc_ok(FILE *f, const unsigned char type[4], uint32_t len)
 {
 	unsigned char buf[65536], stored[4];
-	uint32_t crc = crc_update(0xffffffffu, type, 4);
+	/* CRC-32 of the chunk's type and data (PNG spec, 5.5 "CRC algorithm"):
+	 * zlib's crc32(), the same polynomial and inversions */
+	uLong crc = crc32(crc32(0L, Z_NULL, 0), type, 4);
 
 	while (len > 0) {
 		size_t n = len < sizeof(buf) ? len : sizeof(buf);
 
 		if (fread(buf, 1, n, f) != n)
 			return false;
-		crc = crc_update(crc, buf, n);
+		crc = crc32(crc, buf, (uInt)n);
 		len -= (uint32_t)n;
 	}
 	if (fread(stored, 1, 4, f) != 4)
 		return false;
-	return (crc ^ 0xffffffffu) == be32(stored);
+	return (uint32_t)crc == be32(stored);
 }
 
 /* Walks the chunks of a PNG (no decoding); see the top of this file for why. */
@@ -329,7 +306,7 @@ void fill_info(const OIIO::ImageInput &in, const OIIO::ImageSpec &spec, const pn
  * limit (limit <= 0: none).
  */
 std::unique_ptr<OIIO::ImageInput> open_input(const char *path, long long limit,
-					     struct error *err)
+					     struct error *err, png_layout *scanned = nullptr)
 {
 	OIIO::ImageSpec config;
 
@@ -342,6 +319,8 @@ std::unique_ptr<OIIO::ImageInput> open_input(const char *path, long long limit,
 			error_set(err, ERR_FORMAT, "cannot read '%s': %s", path, png.problem.c_str());
 			return nullptr;
 		}
+		if (scanned)
+			*scanned = png;	/* the walk is the slow part of opening: done once */
 	}
 	OIIO::geterror();	/* drop any stale message of this thread */
 	config.attribute("oiio:UnassociatedAlpha", 1);
@@ -374,48 +353,71 @@ long long read_limit(const struct image_read_options *opt)
 int read_info_body(const char *path, const struct image_read_options *opt,
 		   struct image_info *info, struct error *err)
 {
-	/* image_io.h: the header alone is checked against a limit only when asked */
-	auto in = open_input(path, opt ? read_limit(opt) : 0, err);
 	png_layout png;
+	/* image_io.h: the header alone is checked against a limit only when asked */
+	auto in = open_input(path, opt ? read_limit(opt) : 0, err, &png);
 
 	if (!in)
 		return -1;
-	if (!strcmp(in->format_name(), "png"))
-		png = png_scan(path);
 	fill_info(*in, in->spec(), &png, info);
 	in->close();
 	return 0;
 }
 
+/*
+ * The whole first subimage: into img8 as stored when img8 is given and
+ * the file holds 8-bit unsigned samples (OpenImageIO's UINT8, no
+ * conversion at all), else into img as floats.
+ */
 int read_body(const char *path, const struct image_read_options *opt,
-	      struct image *img, struct image_info *info, struct error *err)
+	      struct image *img, struct image_u8 *img8, struct image_info *info, struct error *err)
 {
 	struct image_info local;
 	struct image out = { 0, 0, 0, nullptr };
-	auto in = open_input(path, read_limit(opt), err);
+	png_layout png;
+	auto in = open_input(path, read_limit(opt), err, &png);
 	int nch;
-	bool ok;
+	bool ok, as_u8;
 	std::string msg;
+	void *dst;
 
 	img->width = img->height = img->channels = 0;
 	img->data = nullptr;
+	if (img8)
+		memset(img8, 0, sizeof(*img8));
 	if (!in)
 		return -1;
 	const OIIO::ImageSpec spec = in->spec();
-	png_layout png;
-	if (!strcmp(in->format_name(), "png"))
-		png = png_scan(path);	/* complete: open_input() checked */
 	fill_info(*in, spec, &png, &local);
 	nch = spec.nchannels;
 	if (opt && opt->first_channels > 0 && opt->first_channels < nch)
 		nch = opt->first_channels;
-	if (image_alloc(&out, spec.width, spec.height, nch, err))
-		return -1;
+	as_u8 = img8 && spec.format == OIIO::TypeDesc::UINT8;
+	if (as_u8) {
+		size_t bytes = (size_t)spec.width * (size_t)spec.height * (size_t)nch;
 
-	ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::FLOAT, out.data);
+		img8->data = (unsigned char *)image_buffer_alloc(bytes, 0);
+		if (!img8->data)
+			return error_set(err, ERR_NOMEM, "out of memory for a %dx%d image", spec.width,
+					 spec.height);
+		img8->width = spec.width;
+		img8->height = spec.height;
+		img8->channels = nch;
+		dst = img8->data;
+	} else {
+		if (image_alloc(&out, spec.width, spec.height, nch, err))
+			return -1;
+		dst = out.data;
+	}
+
+	ok = in->read_image(0, 0, 0, nch, as_u8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT, dst);
 	msg = in->geterror();
 	if (!ok || !msg.empty()) {
 		image_release(&out);
+		if (img8) {
+			free(img8->data);
+			memset(img8, 0, sizeof(*img8));
+		}
 		msg = oiio_message(msg, "read failed");
 		return error_set(err, ERR_FORMAT, "cannot read '%s': %s", path, msg.c_str());
 	}
@@ -554,13 +556,35 @@ void ordered_dither_u8(float *data, int width, int height, int channels)
 /*
  * What one image_write() or image_encode_png() hands OpenImageIO: the spec
  * (type, channel names, alpha, compression, colour space, metadata) and the
- * float pixels (the caller's, or a dithered copy).
+ * pixels: the caller's floats (or a dithered copy), or for an 8-bit file
+ * the bytes they round to (to_u8).
  */
 struct output_plan {
 	OIIO::ImageSpec spec;
 	std::vector<float> dithered;
+	std::vector<unsigned char> bytes;
 	const float *pixels = nullptr;
+	OIIO::TypeDesc format = OIIO::TypeDesc::FLOAT;
+	const void *data() const { return format == OIIO::TypeDesc::UINT8 ? (const void *)bytes.data() : pixels; }
 };
+
+/*
+ * Floats to the 8-bit codes OpenImageIO's own conversion gives (clamp to
+ * [0, 1], NaN to 0, times 255, rounded half away from zero: the same bytes
+ * for 22 million floats tried, every tie and NaN among them), in one
+ * simple pass: writing a float image to an 8-bit PNG spent more time in
+ * OpenImageIO's conversion (its thread pool and per-scanline buffers) than
+ * in zlib.  s - trunc(s) is exact for 0 <= s <= 255, so the rounding is too.
+ */
+void to_u8(const float *src, size_t n, unsigned char *dst)
+{
+	for (size_t i = 0; i < n; i++) {
+		float s = src[i] * 255.0f;
+		s = s > 0.0f ? (s < 255.0f ? s : 255.0f) : 0.0f;
+		int k = (int)s;
+		dst[i] = (unsigned char)(k + (s - (float)k >= 0.5f));
+	}
+}
 
 /* 'name' is what messages call the output: the path, or opt->name. */
 int plan_output(const char *name, const std::string &ext, const struct image *img,
@@ -623,6 +647,13 @@ int plan_output(const char *name, const std::string &ext, const struct image *im
 						 (size_t)img->height * (size_t)img->channels);
 		ordered_dither_u8(plan->dithered.data(), img->width, img->height, img->channels);
 		plan->pixels = plan->dithered.data();
+	}
+	if (type == OIIO::TypeDesc::UINT8) {
+		size_t n = (size_t)img->width * (size_t)img->height * (size_t)img->channels;
+
+		plan->bytes.resize(n);
+		to_u8(plan->pixels, n, plan->bytes.data());
+		plan->format = OIIO::TypeDesc::UINT8;
 	}
 	plan->spec = spec;
 	return 0;
@@ -714,7 +745,7 @@ int write_body(const char *into, const char *path, const struct image *img,
 	if (!out)
 		return -1;
 	bool ok = out->open(t.tmp, plan.spec) &&
-		  out->write_image(OIIO::TypeDesc::FLOAT, plan.pixels);
+		  out->write_image(plan.format, plan.data());
 	return finish_output(std::move(out), ok, t, path, err);
 }
 
@@ -747,7 +778,7 @@ int encode_png_body(const struct image *img, const struct image_write_options *o
 		return error_set(err, ERR_INTERNAL, "cannot encode '%s': %s", name, msg.c_str());
 	}
 	bool ok = out->open("memory.png", plan.spec) &&
-		  out->write_image(OIIO::TypeDesc::FLOAT, plan.pixels);
+		  out->write_image(plan.format, plan.data());
 	ok = out->close() && ok;
 	msg = out->geterror();
 	out.reset();
@@ -1204,8 +1235,16 @@ int image_read_info(const char *path, const struct image_read_options *opt,
 int image_read(const char *path, const struct image_read_options *opt,
 	       struct image *img, struct image_info *info, struct error *err) noexcept
 {
-	return shim_guard(err, path, [&] { return read_body(path, opt, img, info, err); });
+	return shim_guard(err, path, [&] { return read_body(path, opt, img, nullptr, info, err); });
 }
+
+int image_read_8bit(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+		    struct image *img, struct image_info *info, struct error *err) noexcept
+{
+	return shim_guard(err, path, [&] { return read_body(path, opt, img, img8, info, err); });
+}
+
+
 
 int image_write(const char *path, const struct image *img,
 		const struct image_write_options *opt, struct error *err) noexcept
@@ -1285,3 +1324,15 @@ const char *image_io_version(void) noexcept
 }
 
 } // extern "C"
+
+/* The module's one entry (image_io_plugin.h): every function above, by address. */
+extern "C" __attribute__((visibility("default"))) const struct image_io_table *lightable_image_io_table(void)
+{
+	static const struct image_io_table table = {
+		sizeof(struct image_io_table),
+		image_read_info, image_read, image_read_8bit, image_write, image_write_into,
+		image_write_layers, image_write_layers_into, image_read_layer, image_encode_png,
+		image_text_size, image_draw_text, image_read_meta, image_resize, image_io_version,
+	};
+	return &table;
+}
