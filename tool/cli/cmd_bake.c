@@ -443,7 +443,7 @@ static int bake_ao_main(int argc, char **argv)
 	struct image_meta meta[16];
 	struct image_write_options wopt;
 	uint8_t *sel = NULL;
-	double diag, t_start, t_load, t_write;
+	double diag, t_start, t_load, t_claim, t_write;
 	int rc, nmeta = 0, status = EXIT_OK;
 
 	memset(&m, 0, sizeof(m));
@@ -472,10 +472,12 @@ static int bake_ao_main(int argc, char **argv)
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
+	t_claim = clock_age_seconds();
 	if (probe_outputs(&a, out_tmp, bent_tmp, &err)) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
+	t_claim = clock_age_seconds() - t_claim;	/* with the OpenImageIO module's loading (io/image_io.h) */
 
 	diag = mesh_diagonal(&m);
 	a.ao.distance = a.distance_percent ? a.distance * 0.01 * diag : a.distance;
@@ -553,8 +555,8 @@ static int bake_ao_main(int argc, char **argv)
 			res.stats.rays_per_texel, a.ao.samples, res.stats.error_rms, target, distance);
 	}
 	if (cli_verbosity >= 2)
-		fprintf(stderr, "'%s': seconds: start-up %.3f, mesh load %.3f, raster %.3f, scene %.3f, trace %.3f, "
-			"gutters %.3f, overlaps %.3f, write %.3f\n", a.mesh_path, t_start, t_load,
+		fprintf(stderr, "'%s': seconds: start-up %.3f, mesh load %.3f, outputs %.3f, raster %.3f, scene %.3f, "
+			"trace %.3f, gutters %.3f, overlaps %.3f, write %.3f\n", a.mesh_path, t_start, t_load, t_claim,
 			res.stats.seconds_raster, res.stats.seconds_scene, res.stats.seconds,
 			res.stats.seconds_fill, res.stats.seconds_overlap, t_write);
 cleanup:
