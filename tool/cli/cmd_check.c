@@ -32,6 +32,7 @@
 #include "cli/reports.h"
 #include "cli/staged.h"
 #include "cli/staged_inputs.h"
+#include "cli/warm_up.h"
 #include "core/build_id.h"
 #include "core/fsutil.h"
 #include "io/image_io.h"
@@ -838,19 +839,9 @@ int cmd_check(int argc, char **argv)
 		return status < 0 ? EXIT_OK : status;
 	}
 	c.args = &args;
-	/*
-	 * Nearly every check reads an image: OpenImageIO's libraries load on
-	 * the other core while the rules, git and the cache are read.  What
-	 * would wait for the loader's lock meanwhile comes first: the build id
-	 * (dl_iterate_phdr) and the threads (their TLS), started here and
-	 * kept by OpenMP for the parallel loops.
-	 */
+	/* nearly every check reads an image: OpenImageIO loads while the rules, git and the cache are read */
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
-	build_id();
-	i = 0;
-	#pragma omp parallel num_threads(threads) reduction(+ : i)
-	i++;	/* a region with a body: GCC drops an empty one */
-	image_io_preload();
+	cli_warm_up(threads);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
 	    collect_inputs(&c, &err) || resolve_jobs(&c, &err)) {
 		if (c.staged_loaded)
