@@ -97,6 +97,46 @@ static void test_errors(void)
 	expect_error("mesh = x.obj\n", 1, "outside a section");
 	expect_error("[asset]\nnonsense line\n", 2, "syntax error");
 	expect_error("[asset]\nlevel = 3\n", 2, "unknown key 'level' in [asset]");
+	expect_error("[asset]\nunits_per_mm = 0\n[material a]\n", 2, "units_per_mm '0' is not a number");
+	expect_error("[asset]\nunits_per_mm = cm\n[material a]\n", 2, "0.001 for metres");
+	expect_error("[asset]\nunits_per_mm = 1e10\n[material a]\n", 2, "in [1e-9, 1e9]");
+	expect_error("[material a]\nuv_flip = y\n", 2, "uv_flip 'y' is not none, u, v or uv");
+}
+
+/*
+ * The mesh's unit, and uv_flip: every map of the material read mirrored
+ * through its UV transform, v' = 1 - v, whatever order the keys came in.
+ */
+static void test_units_and_flip(void)
+{
+	const char *path = scratch_file("head.asset",
+		"[asset]\nunits_per_mm = 0.05\n"
+		"[material face]\nuv_flip = v\ndiffuse = col.png\nnormal = nrm.png\n"
+		"[material eyes]\ndiffuse = eye.png\nuv_flip = uv\n"
+		"[material teeth]\nuv_flip = none\ndiffuse = teeth.png\n");
+	const struct asset_material *m;
+	struct asset a;
+	struct error err = ERROR_INIT;
+	int k;
+
+	CHECK_OK(asset_load(path, &a, &err), &err);
+	CHECK(a.units_per_mm == 0.05 && a.units_per_mm_line == 2);
+	m = asset_find_material(&a, "face");
+	CHECK(m && m->uv_flip == ASSET_FLIP_V && m->uv_flip_line == 4);
+	for (k = 0; m && k < ASSET_NMAPS; k++)	/* every map, named or not */
+		CHECK(m->maps[k].scale[0] == 1.0f && m->maps[k].offset[0] == 0.0f &&
+		      m->maps[k].scale[1] == -1.0f && m->maps[k].offset[1] == 1.0f);
+	m = asset_find_material(&a, "eyes");
+	CHECK(m && m->uv_flip == (ASSET_FLIP_U | ASSET_FLIP_V) && m->maps[MAP_DIFFUSE].scale[0] == -1.0f &&
+	      m->maps[MAP_DIFFUSE].offset[0] == 1.0f && m->maps[MAP_DIFFUSE].scale[1] == -1.0f);
+	m = asset_find_material(&a, "teeth");
+	CHECK(m && m->uv_flip == 0 && m->maps[MAP_DIFFUSE].scale[1] == 1.0f && m->maps[MAP_DIFFUSE].offset[1] == 0.0f);
+	asset_release(&a);
+	/* without the key there is no unit: the renderer picks its default and says so */
+	path = scratch_file("plain.asset", "[material a]\ndiffuse = x.png\n");
+	CHECK_OK(asset_load(path, &a, &err), &err);
+	CHECK(a.units_per_mm == 0.0 && a.units_per_mm_line == 0);
+	asset_release(&a);
 }
 
 static void test_rig(void)
@@ -257,7 +297,7 @@ static void test_packed(void)
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = { T(test_load), T(test_errors), T(test_rig), T(test_expand),
-						  T(test_packed) };
+						  T(test_packed), T(test_units_and_flip) };
 	int rc;
 
 	scratch_open("test_asset");

@@ -18,6 +18,9 @@
  *   layout.fit   no reading fits (the best is below layout.min_fit).
  * A material that repeats its map (an MTL's -s other than 1, a tiling
  * cloth) does not follow its islands: it is not measured, and says so.
+ * A material that reads its maps mirrored (an asset's uv_flip, an MTL's
+ * -s -1) has that reading as its "as given" one, and flips are named
+ * relative to it.
  */
 #include <math.h>
 #include <stdio.h>
@@ -231,7 +234,9 @@ static int report(struct map_state *s, const struct layout_result *r, struct err
 {
 	double min_fit = rule_get(s->in->rules, P_LAYOUT_MIN_FIT);
 	double margin = rule_get(s->in->rules, P_LAYOUT_FLIP_MARGIN);
-	double given = r->fit[LAYOUT_AS_GIVEN], best = r->fit[r->best];
+	/* "as given" is as the material reads the map: mirrored where its uv_flip says */
+	int flip = s->in->uv_flip & 3, rel = r->best ^ flip;
+	double given = r->fit[flip], best = r->fit[r->best];
 	char also[128] = "";
 	struct finding *f = NULL;
 	int mirror;
@@ -242,18 +247,19 @@ static int report(struct map_state *s, const struct layout_result *r, struct err
 	for (mirror = 1; mirror < LAYOUT_NREADINGS; mirror++)
 		if (r->symmetric & (1u << mirror)) {
 			snprintf(also, sizeof(also), "; %s reads the same: the layout is mirror-symmetric",
-				 layout_reading_name(r->best ^ mirror));
+				 layout_reading_name(rel ^ mirror));
 			break;
 		}
-	if (r->best != LAYOUT_AS_GIVEN && !isnan(margin) && best - given >= margin &&
+	if (rel != LAYOUT_AS_GIVEN && !isnan(margin) && best - given >= margin &&
 	    (isnan(min_fit) || best >= min_fit)) {
 		f = check_report(s, "layout.flip", P_LAYOUT_FLIP_MARGIN, best - given, margin, err,
-				 "the map fits these UVs %s (fit %.2f vs %.2f as given, margin %.2f%s): %s, or fix the mesh's UVs",
-				 layout_reading_name(r->best), best, given, margin, also, reading_fix[r->best]);
+				 "the map fits these UVs %s%s (fit %.2f vs %.2f as given, margin %.2f%s): %s, or fix the mesh's UVs",
+				 layout_reading_name(rel), flip ? " (after the material's uv_flip)" : "", best, given,
+				 margin, also, reading_fix[rel]);
 	} else if (!isnan(min_fit) && best < min_fit) {
 		f = check_report(s, "layout.fit", P_LAYOUT_MIN_FIT, best, min_fit, err,
 				 "no reading of the map fits these UVs (best %.2f, %s; limit %.2f): is it made for another UV set, an older unwrap or another mesh?",
-				 best, layout_reading_name(r->best), min_fit);
+				 best, layout_reading_name(rel), min_fit);
 	}
 	return !f && err->code ? -1 : 0;
 }

@@ -68,7 +68,9 @@ struct check_input {
 	struct check_companion metallic;	/* the metalness map (diffuse maps), or path NULL */
 	const struct rig *rig;		/* non-NULL: measure this map for the cast comparison */
 	int threads;			/* for the quick bake: 0 = all */
-	float uv_scale[2];		/* the material's UV scale (an MTL's -s); 0 0 = 1 1 */
+	float uv_scale[2];		/* the material's UV scale (an MTL's -s), unsigned; 0 0 = 1 1 */
+	int uv_flip;			/* the material reads its maps mirrored: bit 0 u, bit 1 v
+					   (an asset's uv_flip, or a negative -s) */
 };
 
 /*

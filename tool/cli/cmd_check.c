@@ -358,17 +358,27 @@ static void companion_of(const struct input_companion *from, struct check_compan
 	to->source = from->source;
 }
 
-/* The UV scale the map's material gives it (an MTL's -s), into scale; 0 0 when none is known. */
-static void map_uv_scale(const struct input_set *set, const struct input_file *f, float scale[2])
+/*
+ * The UV scale the map's material gives it (an MTL's -s), into scale, 0 0
+ * when none is known; a negative scale (an asset's uv_flip, or -s with a
+ * minus) reads the map mirrored along that axis, into flip's bits.
+ */
+static void map_uv_scale(const struct input_set *set, const struct input_file *f, float scale[2],
+			 int *flip)
 {
 	const struct asset_map *m;
+	int k;
 
 	scale[0] = scale[1] = 0.0f;
+	*flip = 0;
 	if (f->asset < 0 || f->material < 0 || f->role == MAP_ROLE_NONE || (int)f->role >= ASSET_NMAPS)
 		return;
 	m = &set->assets[f->asset].asset.materials[f->material].maps[f->role];
-	scale[0] = m->scale[0];
-	scale[1] = m->scale[1];
+	for (k = 0; k < 2; k++) {
+		scale[k] = fabsf(m->scale[k]);
+		if (m->scale[k] < 0.0f)
+			*flip |= 1 << k;
+	}
 }
 
 static void run_job(const struct check_ctx *c, int i, struct check_file *out, int threads)
@@ -415,7 +425,7 @@ static void run_job(const struct check_ctx *c, int i, struct check_file *out, in
 	if (f->mesh >= 0 && set->assets[f->mesh].has_mesh)
 		in.mesh = &set->assets[f->mesh].mesh;
 	in.tri_selected = f->tri_selected;
-	map_uv_scale(set, f, in.uv_scale);
+	map_uv_scale(set, f, in.uv_scale, &in.uv_flip);
 	companion_of(&f->ao, &in.ao);
 	companion_of(&f->metallic, &in.metallic);
 	in.rig = c->args->cast && f->cast ? &c->rig : NULL;

@@ -123,7 +123,20 @@ static int asset_key(struct load_ctx *c, const char *key, const char *value, int
 		a->mesh_line = line;
 		return 0;
 	}
-	return error_set(err, ERR_FORMAT, "%s:%d: unknown key '%s' in [asset] (name, mesh)",
+	if (!strcmp(key, "units_per_mm")) {
+		double v;
+
+		/* 1e-9 (a mesh in 1000 km units) to 1e9 (in picometres): beyond, no scale is meant */
+		if (ini_parse_numbers(value, &v, 1) || !(v >= 1e-9 && v <= 1e9))
+			return error_set(err, ERR_FORMAT,
+					 "%s:%d: units_per_mm '%s' is not a number of mesh units per millimetre "
+					 "in [1e-9, 1e9] (0.001 for metres, 0.1 for centimetres, 1 for millimetres)",
+					 a->path, line, value);
+		a->units_per_mm = v;
+		a->units_per_mm_line = line;
+		return 0;
+	}
+	return error_set(err, ERR_FORMAT, "%s:%d: unknown key '%s' in [asset] (name, mesh, units_per_mm)",
 			 a->path, line, key);
 }
 
@@ -210,6 +223,18 @@ static int material_key(struct load_ctx *c, const char *key, const char *value, 
 		m->model_line = line;
 		return 0;
 	}
+	if (!strcmp(key, "uv_flip")) {
+		static const char *const flips[] = { "none", "u", "v", "uv" };
+
+		for (i = 0; i < 4; i++)
+			if (!strcmp(value, flips[i])) {
+				m->uv_flip = i;		/* bit 0: u, bit 1: v */
+				m->uv_flip_line = line;
+				return 0;
+			}
+		return error_set(err, ERR_FORMAT, "%s:%d: uv_flip '%s' is not none, u, v or uv", a->path,
+				 line, value);
+	}
 	if (!strncmp(key, "model.", 6) && key[6]) {
 		struct asset_param *p, *grown;
 
@@ -226,7 +251,7 @@ static int material_key(struct load_ctx *c, const char *key, const char *value, 
 		return 0;
 	}
 	{
-		char known[320] = "role, model, model.*";
+		char known[320] = "role, model, model.*, uv_flip";
 		for (i = 0; i < ASSET_NMAPS; i++) {
 			strcat(known, ", ");
 			strcat(known, map_role_name((enum map_role)i));
@@ -260,10 +285,28 @@ static void default_name(struct asset *a, const char *path)
 		 base);
 }
 
+/*
+ * A flip of u reads the map at 1 - u: with uv' = offset + scale * uv,
+ * 1 - uv' = (1 - offset) + (-scale) * uv, so the flip is one more
+ * transform on top of the map's own, whatever key order gave them.
+ */
+static void apply_uv_flip(struct asset_material *m)
+{
+	int k, axis;
+
+	for (k = 0; k < ASSET_NMAPS; k++)
+		for (axis = 0; axis < 2; axis++)
+			if (m->uv_flip & (1 << axis)) {
+				m->maps[k].offset[axis] = 1.0f - m->maps[k].offset[axis];
+				m->maps[k].scale[axis] = -m->maps[k].scale[axis];
+			}
+}
+
 int asset_load(const char *path, struct asset *a, struct error *err)
 {
 	static const struct ini_callbacks cb = { on_section, on_key };
 	struct load_ctx c;
+	int i;
 
 	memset(a, 0, sizeof(*a));
 	memset(&c, 0, sizeof(c));
@@ -281,6 +324,8 @@ int asset_load(const char *path, struct asset *a, struct error *err)
 	}
 	if (!a->name[0])
 		default_name(a, path);
+	for (i = 0; i < a->nmaterials; i++)
+		apply_uv_flip(&a->materials[i]);
 	return 0;
 fail:
 	asset_release(a);

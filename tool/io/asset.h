@@ -4,6 +4,8 @@
  *   [asset]
  *   name = drake                 ; default: the file's base name
  *   mesh = drake.obj             ; optional; paths are relative to the .asset file
+ *   units_per_mm = 0.1           ; mesh units per millimetre (here centimetres):
+ *                                ; the skin models' scattering distances are in mm
  *
  *   [material skin]              ; NAME = the OBJ usemtl name
  *   role = skin                  ; face | skin | hair | cloth | default
@@ -17,6 +19,10 @@
  *   ao.channel = r               ; MAP.channel: r g b a (one channel of any map)
  *   diffuse.colorspace = sRGB    ; MAP.colorspace: decode from this space
  *   model.wrap = 0.2             ; model.* keys are kept, unparsed, for render
+ *   uv_flip = v                  ; u | v | uv | none: every map of the material is read
+ *                                ; mirrored (v' = 1 - v), for maps painted upside down
+ *                                ; against the mesh's UVs; applied through each map's
+ *                                ; UV transform (offset + scale * uv)
  *
  * The loader checks the syntax and the key names; it does not open the
  * maps or the mesh, so one missing map fails only that map (the caller
@@ -71,8 +77,14 @@ struct asset_material {
 	int has_kd;
 	struct asset_param *params;
 	int nparams;
+	int uv_flip;			/* ASSET_FLIP_U | ASSET_FLIP_V, already in the maps' transforms */
+	int uv_flip_line;		/* 0 = not given */
 	int line;
 };
+
+/* uv_flip's bits (the same as check's layout readings: u is bit 0, v bit 1). */
+#define ASSET_FLIP_U 1
+#define ASSET_FLIP_V 2
 
 struct asset {
 	char path[ASSET_PATH_MAX];	/* the .asset file (or the mesh, for asset_from_mesh) */
@@ -80,6 +92,8 @@ struct asset {
 	char name[128];
 	char mesh[ASSET_PATH_MAX];	/* resolved; "" = no mesh */
 	int mesh_line;
+	double units_per_mm;		/* mesh units per mm; 0 = not given (a bare mesh never gives one) */
+	int units_per_mm_line;
 	struct asset_material *materials;
 	int nmaterials;
 };
