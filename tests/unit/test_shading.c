@@ -20,6 +20,8 @@
 #include "core/sampling.h"
 #include "render/shade_models.h"
 #include "render/shading.h"
+#include "render/skin_normals.h"
+#include "render/skin_specular.h"
 #include "expect_at.h"
 #include "presets.h"
 #include "scratch.h"
@@ -71,16 +73,27 @@ static void names_round_trip(void)
 {
 	enum shading_model m, back;
 
-	for (m = MODEL_LAMBERT; m < MODEL_BUILTIN_COUNT; m++) {
+	char all[512] = "";
+
+	for (m = MODEL_LAMBERT; m < MODEL_COUNT; m++) {
 		CHECK(shading_model_name(m) != NULL);
 		CHECK(shading_model_parse(shading_model_name(m), &back) == 0 && back == m);
 		CHECK(shading_preset_file(m) != NULL);
+		CHECK(shading_is_skin(m) == (m >= MODEL_BUILTIN_COUNT));
+		snprintf(all + strlen(all), sizeof(all) - strlen(all), "%s%s", m ? ", " : "", shading_model_name(m));
 	}
+	CHECK(!strcmp(all, SHADING_MODEL_NAMES));	/* the messages' list is the table's */
 	CHECK(!strcmp(shading_model_name(MODEL_BLINN_PHONG), "blinn_phong"));
 	CHECK(!strcmp(shading_preset_file(MODEL_SHEEN), "shading/sheen.ini"));
+	CHECK(!strcmp(shading_preset_file(MODEL_SKIN_12TAP_COMBINED), "shading/skin.ini"));
 	CHECK(shading_model_parse("Lambert", &back) == -1);
-	CHECK(shading_model_parse("skin.sog", &back) == -1);
-	CHECK(shading_model_name(MODEL_BUILTIN_COUNT) == NULL);
+	CHECK(shading_model_parse("skin.sog", &back) == 0 && back == MODEL_SKIN_SOG);
+	CHECK(shading_model_parse("skin", &back) == -1 && shading_model_parse("skin.", &back) == -1);
+	CHECK(shading_model_name(MODEL_COUNT) == NULL);
+	/* the four that diffuse in texture space, and no other */
+	for (m = MODEL_LAMBERT; m < MODEL_COUNT; m++)
+		CHECK(shading_texture_space(m) == (m == MODEL_SKIN_SOG || m == MODEL_SKIN_12TAP_SEPARATE ||
+						   m == MODEL_SKIN_12TAP_COMBINED || m == MODEL_SKIN_REFERENCE));
 }
 
 /* The shipped presets load and hold the defaults their comments derive. */
@@ -128,6 +141,18 @@ static void overrides(void)
 	CHECK(sh.hair.strand == HAIR_STRAND_U && sh.hair.primary_color[1] == 0.25f);
 	CHECK_OK(shading_init(&sh, MODEL_SHEEN, NULL, s, 1, "drake.asset", &err), &err);
 	CHECK(sh.sheen.visibility == SHEEN_VISIBILITY_NEUBELT);
+	{
+		/* the skin models: skin.ini's defaults, then the material's keys */
+		struct asset_param k[2] = { { "scale_mm", "0.35", 7 }, { "blend", "0.9 0.4 0.1", 8 } };
+		struct skin_params def;
+
+		skin_params_default(&def);
+		CHECK_OK(shading_init(&sh, MODEL_SKIN_BLENDED_NORMALS, NULL, k, 2, "head.asset", &err), &err);
+		CHECK(sh.model == MODEL_SKIN_BLENDED_NORMALS && sh.skin.scale_mm == 0.35 && sh.skin.blend[0] == 0.9);
+		CHECK(sh.skin.albedo_mix == def.albedo_mix && sh.skin.bent[0] == def.bent[0]);
+		CHECK_OK(shading_init(&sh, MODEL_SKIN_SOG, NULL, NULL, 0, "head.asset", &err), &err);
+		CHECK(sh.skin.scale_mm == def.scale_mm && sh.skin.variance_mm2[5] == def.variance_mm2[5]);
+	}
 }
 
 /* shading_init with one override fails with exactly this message. */
@@ -169,6 +194,15 @@ static void override_errors(void)
 		"drake.asset:12: parameter 'color' for model 'sheen' must be three numbers in [0, 1000] (linear RGB), not '1 1'");
 	expect_override_error(MODEL_BLINN_PHONG, "exponent", "0",
 		"drake.asset:12: parameter 'exponent' for model 'blinn_phong' must be a number in [1, 10000], not '0'");
+	expect_override_error(MODEL_SKIN_SOG, "scale_mm", "0",
+		"drake.asset:12: scale_mm '0' is not a number in [0.001, 100]");
+	expect_override_error(MODEL_SKIN_SOG, "gaussian3", "0.01 0.1 0.1 0.1",
+		"drake.asset: gaussian3's variance 0.01 mm^2 is not above gaussian2's 0.0484 (the blurs are incremental)");
+	expect_override_error(MODEL_SKIN_12TAP_COMBINED, "wrap", "1",
+		"drake.asset:12: unknown parameter 'wrap' for the skin models (known: gaussian1, gaussian2, "
+		"gaussian3, gaussian4, gaussian5, gaussian6, resolution, albedo_mix, pad_texels, "
+		"multiscale_stretch, sigma_max_texels, tap_spacing, truncation_sigmas, scale_mm, bent, blend, "
+		"lobe, roughness, brightness, f0)");
 }
 
 /* A scratch preset for model m fails with "PATH:LINE: ..." mentioning word. */
@@ -657,7 +691,7 @@ static int all_models(struct shading *out)
 	int n = 0;
 	enum shading_model m;
 
-	for (m = MODEL_LAMBERT; m < MODEL_BUILTIN_COUNT; m++)
+	for (m = MODEL_LAMBERT; m < MODEL_COUNT; m++)
 		out[n++] = shipped(m);
 	out[n] = shipped(MODEL_WRAP), out[n++].wrap.wrap = 0.0f;
 	out[n] = shipped(MODEL_BLINN_PHONG), out[n].blinn_phong.exponent = 10000.0f;
@@ -670,12 +704,20 @@ static int all_models(struct shading *out)
 	out[n] = shipped(MODEL_SHEEN), out[n++].sheen.roughness = 0.0f;
 	out[n] = shipped(MODEL_SHEEN), out[n].sheen.roughness = 0.0f;
 	out[n++].sheen.visibility = SHEEN_VISIBILITY_NEUBELT;
+	/* skin: the narrowest, brightest lobe the parameters allow, both lobes; factors at their ends */
+	out[n] = shipped(MODEL_SKIN_LAMBERT), out[n].skin.specular.roughness = 1e-3;
+	out[n++].skin.specular.brightness = 100.0;
+	out[n] = shipped(MODEL_SKIN_SOG), out[n].skin.specular.roughness = 1e-3;
+	out[n].skin.specular.brightness = 100.0, out[n++].skin.specular.lobe = SKIN_LOBE_BLINN_PHONG;
+	out[n] = shipped(MODEL_SKIN_BENT_NORMALS), out[n].skin.bent[0] = 1.0, out[n++].skin.bent[2] = 0.0;
+	out[n] = shipped(MODEL_SKIN_BLENDED_NORMALS), out[n].skin.blend[0] = 1.0;
+	out[n].skin.specular.roughness = 2.0, out[n++].skin.blend[2] = 0.0;
 	return n;
 }
 
 static void hard_cases(void)
 {
-	struct shading models[16];
+	struct shading models[32];
 	int nm = all_models(models), i;
 	struct vec3 l = unit(0.3f, 0.2f, 1.0f), v = unit(-0.2f, 0.0f, 1.0f);
 
@@ -725,7 +767,7 @@ static void hard_cases(void)
  */
 static void sweep(void)
 {
-	struct shading models[16];
+	struct shading models[32];
 	int nm = all_models(models), i, k;
 
 	for (k = 0; k < 20000; k++) {
@@ -764,6 +806,59 @@ static void sweep(void)
 	}
 }
 
+/*
+ * The skin models' per-point part: every one adds the same KS specular
+ * (skin_specular.h, rho_s times the specular map's luminance) to its
+ * diffuse: skin.lambert's N.L, bent and blended normals' per channel
+ * (skin_normals.h), and nothing for the texture-space models, whose
+ * ambient_scale is 0 (their light comes from texture space).  Exact
+ * comparisons: the same float functions on the same inputs.
+ */
+static void skin_values(void)
+{
+	struct vec3 l = unit(-0.5f, 0.2f, 1.0f), v = unit(0.3f, -0.1f, 1.0f);
+	struct shade_input in = input(l, v);
+	struct shade_output out;
+	struct shading sh;
+	float spec, want[3], lum;
+	int c;
+	enum shading_model m;
+
+	in.ng = unit(0.1f, 0.3f, 1.0f);		/* G differs from N, so the normals models differ */
+	set3(in.albedo, 0.8f, 0.5f, 0.3f);
+	set3(in.specular, 0.5f, 0.25f, 1.0f);
+	lum = 0.2126f * 0.5f + 0.7152f * 0.25f + 0.0722f * 1.0f;
+	for (m = MODEL_SKIN_LAMBERT; m < MODEL_COUNT; m++) {
+		sh = shipped(m);
+		spec = skin_specular_ks(in.n, l, v, &sh.skin.specular) * lum;
+		CHECK(spec > 0.0f);
+		shade_eval(&sh, &in, &out);
+		if (m == MODEL_SKIN_LAMBERT)
+			want[0] = want[1] = want[2] = v3_dot(in.n, l);
+		else if (m == MODEL_SKIN_BENT_NORMALS)
+			skin_bent_normals(in.n, in.ng, l, sh.skin.bent, want);
+		else if (m == MODEL_SKIN_BLENDED_NORMALS)
+			skin_blended_normals(in.n, in.ng, l, sh.skin.blend, want);
+		else
+			want[0] = want[1] = want[2] = 0.0f;
+		for (c = 0; c < 3; c++) {
+			CHECK_NEAR(out.direct[c], in.albedo[c] * want[c] + spec, 1e-7);
+			CHECK(out.ambient_scale[c] == (shading_texture_space(m) ? 0.0f : 1.0f));
+		}
+	}
+	/* bent normals: red from nearer G than blue, so the channels differ here */
+	sh = shipped(MODEL_SKIN_BENT_NORMALS);
+	shade_eval(&sh, &in, &out);
+	CHECK(fabsf(out.direct[0] / in.albedo[0] - out.direct[2] / in.albedo[2]) > 1e-3f);
+	/* the specular is white and lit only where N.L > 0 */
+	in.l = unit(1.0f, 0.0f, -0.2f);
+	for (m = MODEL_SKIN_LAMBERT; m < MODEL_COUNT; m++) {
+		sh = shipped(m);
+		shade_eval(&sh, &in, &out);
+		CHECK(out.direct[0] == 0.0f && out.direct[1] == 0.0f && out.direct[2] == 0.0f);
+	}
+}
+
 static void role_warnings(void)
 {
 	CHECK(shading_role_warning(MODEL_WRAP, MATERIAL_SKIN) != NULL);
@@ -784,7 +879,7 @@ int main(int argc, char **argv)
 		T(hair_strand_vectors), T(hair_tangent_parallel_to_h), T(hair_values),
 		T(hair_strand_axis), T(hair_noise), T(hair_mask_source), T(cloth_multiplier_table),
 		T(cloth_values), T(cloth_pow_zero_zero), T(sheen_vectors), T(sheen_values),
-		T(hard_cases), T(sweep), T(role_warnings),
+		T(hard_cases), T(sweep), T(skin_values), T(role_warnings),
 	};
 	int rc;
 

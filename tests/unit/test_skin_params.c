@@ -17,6 +17,7 @@ static int same_params(const struct skin_params *a, const struct skin_params *b)
 {
 	return !memcmp(a->variance_mm2, b->variance_mm2, sizeof(a->variance_mm2)) &&
 	       !memcmp(a->weight, b->weight, sizeof(a->weight)) && a->albedo_mix == b->albedo_mix &&
+	       a->resolution == b->resolution &&
 	       a->pad_texels == b->pad_texels && a->multiscale_stretch == b->multiscale_stretch &&
 	       a->sigma_max_texels == b->sigma_max_texels && a->spacing == b->spacing &&
 	       a->truncation_sigmas == b->truncation_sigmas && a->scale_mm == b->scale_mm &&
@@ -53,7 +54,7 @@ static void test_shipped_equals_defaults(void)
 			fprintf(stderr, "skin.ini does not set '%s'\n", skin_params_keys[i]);
 		CHECK(strstr(text, line) != NULL);
 	}
-	CHECK(i == 19);
+	CHECK(i == 20);
 	free(text);
 }
 

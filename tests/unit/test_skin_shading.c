@@ -146,7 +146,7 @@ static void test_ks_specular(void)
 {
 	struct skin_specular_params sp = { 0.3, 0.18, 0.028, SKIN_LOBE_BECKMANN };
 	struct vec3 n = v3(0, 0, 1);
-	const double bound = 10.0 * 0.18 / (0.3 * 0.3);
+	const double bound = 10.0 * 0.18 / (0.3 * 0.3);	/* skin_specular_bound(): m^2 < 1/2 */
 	uint32_t h = 12345;
 	int i, bad = 0;
 	float worst = 0.0f;
@@ -157,6 +157,20 @@ static void test_ks_specular(void)
 	/* L = -V at grazing: h -> 0 */
 	CHECK(skin_specular_ks(n, unit(1, 0, 1e-4f), unit(-1, 0, 1e-4f), &sp) <= bound);
 	CHECK(skin_specular_ks(v3(NAN, 0, 1), unit(0, 0, 1), unit(0, 0, 1), &sp) == 0.0f);
+	/* the viewer below the (mapped) normal's surface, L = -V: h = 0 with N.L = 0.8 */
+	CHECK(skin_specular_ks(n, unit(0.6f, 0, 0.8f), unit(-0.6f, 0, -0.8f), &sp) == 0.0f);
+	CHECK_NEAR(skin_specular_bound(&sp), bound, 1e-12);
+	{
+		/* rough lobes peak below N.H = 1: the bound follows (4 m^2 exp(1/m^2 - 2) at m = 2) */
+		struct skin_specular_params rough = { 2.0, 1.0, 0.028, SKIN_LOBE_BECKMANN };
+		double c, peak = 0.0;
+		for (c = 0.01; c <= 1.0; c += 1e-4)
+			peak = fmax(peak, skin_beckmann(c, 2.0));
+		CHECK_NEAR(peak, 16.0 * exp(0.25 - 2.0), 1e-6);
+		CHECK_NEAR(skin_specular_bound(&rough), 10.0 * 16.0 * exp(0.25 - 2.0), 1e-9);
+		rough.lobe = SKIN_LOBE_BLINN_PHONG;
+		CHECK(skin_specular_bound(&rough) == 10.0);
+	}
 	/* random unit directions, both lobes: finite, >= 0, within 10 rho_s / m^2 */
 	for (i = 0; i < 20000; i++) {
 		float u[6], s;

@@ -16,6 +16,7 @@
 
 struct shade_point {
 	struct vec3 n, t, b, v, l;	/* unit and finite */
+	struct vec3 g;			/* the normal before normal mapping (SHADING_NEEDS_NG), else n */
 	float nl, nv;			/* dot(n, l), dot(n, v), in [-1, 1] */
 	float albedo[3], specular[3], mask;	/* in [0, 1] */
 	float u, v_coord;		/* finite */
@@ -80,5 +81,11 @@ float shade_sheen_lambda(float alpha, float cos_theta);
 float shade_sheen_v_charlie(float alpha, float nv, float nl);
 float shade_sheen_v_neubelt(float nv, float nl);
 float shade_sheen_bound(const struct shading_sheen *s);
+
+/* shade_skin.c: every skin.* model (the texture-space ones: their specular alone) */
+void shade_skin(const struct skin_params *sp, enum shading_model m, const struct shade_point *p,
+		struct shade_output *out);
+void shade_skin_bound(const struct skin_params *sp, enum shading_model m, float *direct_max,
+		      float *ambient_scale_max);
 
 #endif

@@ -20,20 +20,33 @@
 #include "io/ini_file.h"
 #include "render/shade_models.h"
 
-static const char *const model_names[MODEL_BUILTIN_COUNT] = {
-	"lambert", "wrap", "blinn_phong", "hair", "cloth", "sheen"
+static const char *const model_names[MODEL_COUNT] = {
+	"lambert", "wrap", "blinn_phong", "hair", "cloth", "sheen", "skin.lambert", "skin.sog",
+	"skin.12tap_separate", "skin.12tap_combined", "skin.bent_normals", "skin.blended_normals",
+	"skin.reference"
 };
 
 const char *shading_model_name(enum shading_model m)
 {
-	return (unsigned)m < MODEL_BUILTIN_COUNT ? model_names[m] : NULL;
+	return (unsigned)m < MODEL_COUNT ? model_names[m] : NULL;
+}
+
+int shading_is_skin(enum shading_model m)
+{
+	return m >= MODEL_SKIN_LAMBERT && m < MODEL_COUNT;
+}
+
+int shading_texture_space(enum shading_model m)
+{
+	return m == MODEL_SKIN_SOG || m == MODEL_SKIN_12TAP_SEPARATE || m == MODEL_SKIN_12TAP_COMBINED ||
+	       m == MODEL_SKIN_REFERENCE;
 }
 
 int shading_model_parse(const char *name, enum shading_model *out)
 {
 	int i;
 
-	for (i = 0; i < MODEL_BUILTIN_COUNT; i++)
+	for (i = 0; i < MODEL_COUNT; i++)
 		if (!strcmp(name, model_names[i])) {
 			*out = (enum shading_model)i;
 			return 0;
@@ -55,7 +68,7 @@ const char *shading_preset_file(enum shading_model m)
 	case MODEL_SHEEN:
 		return "shading/sheen.ini";
 	default:
-		return NULL;
+		return shading_is_skin(m) ? "shading/skin.ini" : NULL;
 	}
 }
 
@@ -265,10 +278,10 @@ static int preset_section(void *user, const char *name, int line, struct error *
 	struct preset_ctx *c = user;
 	enum shading_model m;
 
-	if (shading_model_parse(name, &m))
+	if (shading_model_parse(name, &m) || m >= MODEL_BUILTIN_COUNT)
 		return error_set(err, ERR_FORMAT,
-				 "%s:%d: unknown section '[%s]' (lambert, wrap, blinn_phong, hair, cloth, sheen)",
-				 c->path, line, name);
+				 "%s:%d: unknown section '[%s]' (lambert, wrap, blinn_phong, hair, cloth, sheen; "
+				 "the skin.* models read shading/skin.ini)", c->path, line, name);
 	c->section = (int)m;
 	c->section_line[m] = line;
 	return 0;
@@ -324,6 +337,24 @@ static int preset_load(struct shading *sh, const char *path, struct error *err)
 	return 0;
 }
 
+/*
+ * The skin models' parameters: skin.ini (every key optional), then the
+ * material's overrides, then the checks across keys once all are in.
+ */
+static int skin_init(struct shading *sh, const char *preset_path, const struct asset_param *params,
+		     int nparams, const char *asset_path, struct error *err)
+{
+	const char *where = asset_path ? asset_path : "(asset)";
+	int i;
+
+	if (skin_params_load(preset_path, &sh->skin, err))
+		return -1;
+	for (i = 0; i < nparams; i++)
+		if (skin_params_set(&sh->skin, params[i].key, params[i].value, where, params[i].line, err))
+			return -1;
+	return nparams ? skin_params_validate(&sh->skin, where, err) : 0;
+}
+
 int shading_init(struct shading *sh, enum shading_model m, const char *preset_path,
 		 const struct asset_param *params, int nparams, const char *asset_path,
 		 struct error *err)
@@ -332,14 +363,16 @@ int shading_init(struct shading *sh, enum shading_model m, const char *preset_pa
 	int i;
 
 	memset(sh, 0, sizeof(*sh));
-	if ((unsigned)m >= MODEL_BUILTIN_COUNT)
-		return error_set(err, ERR_INVALID, "no built-in shading model number %d", (int)m);
+	if ((unsigned)m >= MODEL_COUNT)
+		return error_set(err, ERR_INVALID, "no shading model number %d", (int)m);
 	sh->model = m;
 	if (!preset_path) {
 		if (paths_data_file(shading_preset_file(m), found, sizeof(found), err))
 			return -1;
 		preset_path = found;
 	}
+	if (shading_is_skin(m))
+		return skin_init(sh, preset_path, params, nparams, asset_path, err);
 	if (preset_load(sh, preset_path, err))
 		return -1;
 	for (i = 0; i < nparams; i++) {
@@ -397,6 +430,9 @@ static int shade_point_make(const struct shade_input *in, unsigned needs, struct
 	p->v = p->n;
 	if (needs & SHADING_NEEDS_VIEW)
 		unit_of(in->v, &p->v);
+	p->g = p->n;
+	if (needs & SHADING_NEEDS_NG)
+		unit_of(in->ng, &p->g);
 	if (needs & SHADING_NEEDS_TANGENTS) {
 		struct vec3 t, b;
 		int has_t = unit_of(in->t, &p->t), has_b = unit_of(in->b, &p->b);
@@ -453,8 +489,10 @@ void shade_eval(const struct shading *sh, const struct shade_input *in, struct s
 		shade_sheen(&sh->sheen, &p, out);
 		break;
 	case MODEL_LAMBERT:
-	default:
 		shade_lambert(&p, out);
+		break;
+	default:
+		shade_skin(&sh->skin, sh->model, &p, out);
 		break;
 	}
 	if (!lit || !(p.nl > shading_horizon(sh)))
@@ -473,8 +511,12 @@ unsigned shading_needs(const struct shading *sh)
 	case MODEL_CLOTH:
 	case MODEL_SHEEN:
 		return SHADING_NEEDS_VIEW;
+	case MODEL_SKIN_BENT_NORMALS:
+	case MODEL_SKIN_BLENDED_NORMALS:
+		return SHADING_NEEDS_VIEW | SHADING_NEEDS_SPECULAR | SHADING_NEEDS_NG;
 	default:
-		return 0;
+		/* the skin specular: V, and the specular map as rho_s's mask */
+		return shading_is_skin(sh->model) ? SHADING_NEEDS_VIEW | SHADING_NEEDS_SPECULAR : 0;
 	}
 }
 
@@ -507,7 +549,10 @@ void shading_output_bound(const struct shading *sh, float *direct_max, float *am
 		*direct_max = shade_sheen_bound(&sh->sheen);
 		break;
 	default:
-		*direct_max = 1.0f;	/* lambert and wrap: a diffuse factor <= 1 times albedo <= 1 */
+		if (shading_is_skin(sh->model))
+			shade_skin_bound(&sh->skin, sh->model, direct_max, ambient_scale_max);
+		else
+			*direct_max = 1.0f;	/* lambert and wrap: a diffuse factor <= 1 times albedo <= 1 */
 		break;
 	}
 }

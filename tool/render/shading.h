@@ -4,8 +4,13 @@
  *
  * A closed set of models (pbrt-style: an enum and a switch in shading.c),
  * one file per family: shade_standard.c (lambert, wrap, blinn_phong),
- * shade_hair.c (hair), shade_cloth.c (cloth, sheen).  The skin issue
- * appends its models after MODEL_BUILTIN_COUNT.
+ * shade_hair.c (hair), shade_cloth.c (cloth, sheen), shade_skin.c (the
+ * skin.* models after MODEL_BUILTIN_COUNT, docs/skin.md).  The skin
+ * models share one parameter set (presets/shading/skin.ini,
+ * render/skin_params.h) and the Kelemen/Szirmay-Kalos specular; those
+ * that diffuse light in texture space (shading_texture_space()) give only
+ * that specular here, with ambient_scale 0, and the renderer adds the
+ * diffused light from their texture-space passes (render/skin_light.h).
  *
  * Units are the talk's (Hable 2010): no 1/pi, so a white Lambert surface
  * facing the sun reflects E_sun.  The renderer computes, per channel,
@@ -25,6 +30,7 @@
 #include "core/error.h"
 #include "core/vec.h"
 #include "io/asset.h"
+#include "render/skin_params.h"
 
 enum shading_model {
 	MODEL_LAMBERT = 0,	/* the talk's standard diffuse */
@@ -33,14 +39,35 @@ enum shading_model {
 	MODEL_HAIR,		/* Scheuermann / Kajiya-Kay, as the talk uses it */
 	MODEL_CLOTH,		/* Hable's OurCloth() multiplier */
 	MODEL_SHEEN,		/* Charlie sheen (Estevez & Kulla 2017), for comparison */
-	MODEL_BUILTIN_COUNT	/* the skin issue appends skin.* models after this */
+	MODEL_BUILTIN_COUNT,	/* the skin.* models follow, in the talk's order */
+	MODEL_SKIN_LAMBERT = MODEL_BUILTIN_COUNT,	/* 1: standard diffuse, with the skin specular */
+	MODEL_SKIN_SOG,			/* 2: d'Eon & Luebke's sum of Gaussians in texture space */
+	MODEL_SKIN_12TAP_SEPARATE,	/* 3: the ShaderX7 12 taps as a texture-space pass */
+	MODEL_SKIN_12TAP_COMBINED,	/* 3a: the 12 taps in the final pass */
+	MODEL_SKIN_BENT_NORMALS,	/* 4: a normal per channel */
+	MODEL_SKIN_BLENDED_NORMALS,	/* 5: N.L per channel lerped between two normals */
+	MODEL_SKIN_REFERENCE,		/* the yardstick: each Gaussian in full 2D */
+	MODEL_COUNT
 };
 
-/* "lambert", "wrap", "blinn_phong", "hair", "cloth", "sheen"; NULL if unknown. */
+/* Every model name, for messages: "lambert, wrap, ..., skin.reference". */
+#define SHADING_MODEL_NAMES "lambert, wrap, blinn_phong, hair, cloth, sheen, skin.lambert, " \
+	"skin.sog, skin.12tap_separate, skin.12tap_combined, skin.bent_normals, " \
+	"skin.blended_normals, skin.reference"
+
+/* "lambert", ..., "skin.reference"; NULL if unknown. */
 const char *shading_model_name(enum shading_model m);
 int shading_model_parse(const char *name, enum shading_model *out);	/* 0, or -1 */
 /* The preset a model's defaults live in, for paths_data_file(): "shading/hair.ini". */
 const char *shading_preset_file(enum shading_model m);
+/* 1 for the skin.* models. */
+int shading_is_skin(enum shading_model m);
+/*
+ * 1 for the skin models whose diffuse light comes from a texture-space
+ * pass over the material's lightmap (skin.sog, skin.12tap_separate,
+ * skin.12tap_combined, skin.reference).
+ */
+int shading_texture_space(enum shading_model m);
 
 /* What a shading point gives the model: world space, unit vectors, linear values. */
 struct shade_input {
@@ -107,6 +134,7 @@ struct shading {
 		struct shading_hair hair;
 		struct shading_cloth cloth;
 		struct shading_sheen sheen;
+		struct skin_params skin;	/* every skin.* model */
 	};
 };
 
@@ -114,7 +142,9 @@ struct shading {
  * The model's parameters: every one from the preset (preset_path, or NULL
  * for the shipped shading_preset_file(m) found with paths_data_file()),
  * then the material's model.* overrides from the asset at asset_path.
- * A preset must give every parameter of every model it has a section for.
+ * A preset must give every parameter of every model it has a section for;
+ * the skin models' preset (skin.ini) may leave out any, which then keep
+ * their compiled-in defaults (skin_params.h).
  * Errors name the file and line: "drake.asset:12: unknown parameter
  * 'rim_exp' for model 'cloth' (known: rim_scale, ...)".  Nothing to
  * release: struct shading owns no memory.
@@ -131,7 +161,8 @@ enum shading_need {
 	SHADING_NEEDS_TANGENTS = 1 << 1,	/* t, b */
 	SHADING_NEEDS_UV = 1 << 2,		/* u, v_coord */
 	SHADING_NEEDS_SPECULAR = 1 << 3,	/* specular (the material's specular map) */
-	SHADING_NEEDS_MASK = 1 << 4		/* mask, mask_given (the material's mask map) */
+	SHADING_NEEDS_MASK = 1 << 4,		/* mask, mask_given (the material's mask map) */
+	SHADING_NEEDS_NG = 1 << 5		/* ng, besides n (bent and blended normals) */
 };
 unsigned shading_needs(const struct shading *sh);
 

@@ -7,6 +7,9 @@ float skin_albedo_factor(float albedo, double exponent)
 	float a = fminf(fmaxf(albedo, 0.0f), 1.0f);	/* fmaxf(NaN, 0) is 0 */
 	double e = fmin(fmax(exponent, 0.0), 1.0);
 
+	/* the default mix: the final pass calls this per sample, and sqrt is exact where pow need not be */
+	if (e == 0.5)
+		return sqrtf(a);
 	return (float)pow((double)a, e);
 }
 

@@ -7,7 +7,7 @@
 #include "io/ini_file.h"
 #include "render/skin_params.h"
 
-enum ptype { P_GAUSS, P_NUMBER, P_TRIPLE, P_PAD, P_BOOL, P_SPACING, P_LOBE };
+enum ptype { P_GAUSS, P_NUMBER, P_TRIPLE, P_PAD, P_BOOL, P_SPACING, P_LOBE, P_RES };
 
 struct pdesc {
 	const char *section, *key;
@@ -26,6 +26,7 @@ static const struct pdesc params[] = {
 	{ "profile", "gaussian4", P_GAUSS, 0, 0, 1e3, 3 },
 	{ "profile", "gaussian5", P_GAUSS, 0, 0, 1e3, 4 },
 	{ "profile", "gaussian6", P_GAUSS, 0, 0, 1e3, 5 },
+	{ "texture_space", "resolution", P_RES, OFF(resolution), SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, 0 },
 	{ "texture_space", "albedo_mix", P_NUMBER, OFF(albedo_mix), 0, 1, 0 },
 	{ "texture_space", "pad_texels", P_PAD, OFF(pad_texels), 0, 65536, 0 },
 	{ "texture_space", "multiscale_stretch", P_BOOL, OFF(multiscale_stretch), 0, 1, 0 },
@@ -44,7 +45,7 @@ static const struct pdesc params[] = {
 
 const char *const skin_params_keys[] = {
 	"gaussian1", "gaussian2", "gaussian3", "gaussian4", "gaussian5", "gaussian6",
-	"albedo_mix", "pad_texels", "multiscale_stretch", "sigma_max_texels", "tap_spacing",
+	"resolution", "albedo_mix", "pad_texels", "multiscale_stretch", "sigma_max_texels", "tap_spacing",
 	"truncation_sigmas", "scale_mm", "bent", "blend", "lobe", "roughness", "brightness", "f0",
 	NULL
 };
@@ -151,6 +152,20 @@ static int set_one(struct skin_params *p, const struct pdesc *d, const char *val
 			pad = (int)v[0];
 		}
 		memcpy(field, &pad, sizeof(int));
+		return 0;
+	}
+	case P_RES: {
+		int res;
+		if (!strcmp(value, "diffuse")) {
+			res = 0;
+		} else {
+			if (ini_parse_numbers(value, v, 1) || !in_range(v, 1, d->lo, d->hi) || v[0] != floor(v[0]))
+				return error_set(err, ERR_FORMAT,
+						 "%s%s '%s' is not 'diffuse' or a whole number of texels in [%g, %g]",
+						 where, d->key, value, d->lo, d->hi);
+			res = (int)v[0];
+		}
+		memcpy(field, &res, sizeof(int));
 		return 0;
 	}
 	case P_BOOL: {

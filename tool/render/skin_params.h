@@ -18,6 +18,8 @@
 #include "render/skin_profile.h"
 
 #define SKIN_PAD_ALL (-1)	/* pad every gutter texel (same value as DILATE_ALL) */
+#define SKIN_RESOLUTION_MIN 4
+#define SKIN_RESOLUTION_MAX 16384	/* 2^28 texels: 3 GiB per float RGB plane */
 
 /* How a 7-tap pass spaces its taps (skin_blur.h). */
 enum skin_tap_spacing {
@@ -42,6 +44,7 @@ struct skin_params {
 	double variance_mm2[SKIN_NGAUSS];
 	double weight[SKIN_NGAUSS][3];
 	/* [texture_space] */
+	int resolution;			/* N: the passes run over N x N texels; 0 = the diffuse map's size */
 	double albedo_mix;		/* 0 = all albedo after the blur, 1 = all before */
 	int pad_texels;			/* gutter texels padded before blurring; SKIN_PAD_ALL */
 	int multiscale_stretch;		/* blur the stretch map level by level (d'Eon) */

@@ -45,7 +45,7 @@ float skin_specular_ks(struct vec3 n, struct vec3 l, struct vec3 v, const struct
 	double ndl = v3_dot(n, l), hh, d, f, s;
 	struct vec3 h = v3_add(l, v), hn;
 
-	if (!(ndl > 0.0))
+	if (!(ndl > 0.0) || !(v3_dot(n, v) > 0.0f))
 		return 0.0f;
 	hh = v3_dot(h, h);
 	if (!isfinite(hh))
@@ -56,4 +56,15 @@ float skin_specular_ks(struct vec3 n, struct vec3 l, struct vec3 v, const struct
 	f = skin_fresnel_schlick(v3_dot(v, hn), sp->f0);
 	s = ndl * sp->brightness * d * f / (hh > SKIN_SPEC_MIN_HH ? hh : SKIN_SPEC_MIN_HH);
 	return s > 0.0 && isfinite(s) ? (float)s : 0.0f;
+}
+
+double skin_specular_bound(const struct skin_specular_params *sp)
+{
+	double m = roughness(sp->roughness), m2 = m * m, peak;
+
+	if (sp->lobe == SKIN_LOBE_BLINN_PHONG)
+		peak = m <= 1.0 ? 1.0 / m2 : 1.0;	/* (e + 2) / 2 with e = max(2 / m^2 - 2, 0) */
+	else
+		peak = m2 <= 0.5 ? 1.0 / m2 : 4.0 * m2 * exp(1.0 / m2 - 2.0);
+	return 10.0 * sp->brightness * peak;
 }
