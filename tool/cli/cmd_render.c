@@ -45,18 +45,23 @@ struct render_args {
 	enum view_choice views;
 	int sweep;			/* 0: the rig's sun only */
 	double exposure;
+	int texture_size;		/* --texture-size N; 0 = each skin material's own */
 	int json, threads, aa, sun_samples, help_shown;
 };
 
 enum { O_OUTPUT = 'o', O_RIG = 256, O_MODEL, O_CAMERA, O_YAW, O_PITCH, O_FOV, O_SIZE, O_AA,
        O_SUN_SAMPLES, O_VIEW, O_SWEEP, O_EXPOSURE, O_DISPLAY, O_VIEW_TRANSFORM, O_EXR, O_AOV,
-       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS };
+       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS, O_TEXTURE_SIZE };
 
 static const struct cli_option render_options[] = {
 	{ "output", 'o', "FILE", O_OUTPUT, "the display image to write, .png (required)" },
 	{ "rig", 0, "FILE", O_RIG, "light rig (default presets/rigs/sun_shadow.rig)" },
 	{ "model", 0, "NAME", O_MODEL, "shade every material with this model: lambert, wrap,\n"
-	  "blinn_phong, hair, cloth, sheen (default: each material's own)" },
+	  "blinn_phong, hair, cloth, sheen, or a skin model: skin.lambert, skin.sog,\n"
+	  "skin.12tap_separate, skin.12tap_combined, skin.bent_normals, skin.blended_normals,\n"
+	  "skin.reference (default: each material's own)" },
+	{ "texture-size", 0, "N", O_TEXTURE_SIZE, "the skin models' texture-space passes over N x N texels\n"
+	  "(default: each material's resolution, else its diffuse map's size)" },
 	{ "camera", 0, "NAME", O_CAMERA, "front (default), three-quarter, side or back" },
 	{ "yaw", 0, "DEG", O_YAW, "camera turned about +Y from the front (+Z) towards +X" },
 	{ "pitch", 0, "DEG", O_PITCH, "camera raised, looking down, in (-90, 90)" },
@@ -125,8 +130,8 @@ static int on_render_option(void *ctx, int id, const char *value)
 	case O_COLORCONFIG: a->colorconfig = value; break;
 	case O_MODEL:
 		if (shading_model_parse(value, &a->model))
-			return cli_usage_error("render", "--model takes lambert, wrap, blinn_phong, hair, cloth "
-					       "or sheen, not '%s'", value);
+			return cli_usage_error("render", "--model takes one of %s, not '%s'", SHADING_MODEL_NAMES,
+					       value);
 		a->model_given = 1;
 		break;
 	case O_CAMERA:
@@ -185,6 +190,12 @@ static int on_render_option(void *ctx, int id, const char *value)
 		if ((k = cli_pick_name(value, formats, 2)) < 0)
 			return cli_usage_error("render", "--format takes text or json, not '%s'", value);
 		a->json = k == 1;
+		break;
+	case O_TEXTURE_SIZE:
+		if (cli_parse_int(value, SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, &v))
+			return cli_usage_error("render", "--texture-size takes %d..%d texels, not '%s'",
+					       SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, value);
+		a->texture_size = (int)v;
 		break;
 	case O_THREADS:
 		if (cli_parse_int(value, 0, 1024, &v))
@@ -252,6 +263,8 @@ struct render_run {
 	struct camera cam;
 	struct vec3 *suns;
 	struct render_result res;
+	struct skin_light skin;			/* the skin materials' texture-space light */
+	int skin_ready;
 	struct display disp;
 	struct image sheet;
 	struct render_frame frames[RENDER_MAX_SUNS + 1];	/* what the sheet and the page show */
@@ -274,6 +287,8 @@ static void run_release(struct render_run *r)
 		unlink(r->html_tmp);
 	image_release(&r->sheet);
 	render_result_release(&r->res);
+	if (r->skin_ready)
+		skin_light_release(&r->skin);
 	free(r->suns);
 	if (r->scene_loaded)
 		render_scene_release(&r->scene);
@@ -358,14 +373,43 @@ static int check_outputs_not_inputs(const struct render_run *r, struct error *er
 static void warn_scene(const struct render_run *r)
 {
 	const struct render_scene *s = &r->scene;
-	int i, any_ao = 0;
+	int i, any_ao = 0, any_space = 0;
 
 	for (i = 0; i < s->materials.nwarnings; i++)
 		cli_warning("%s", s->materials.warnings[i]);
-	for (i = 0; i <= s->materials.nmaterials; i++)
+	for (i = 0; i <= s->materials.nmaterials; i++) {
 		any_ao |= s->materials.materials[i].tex[MAP_AO] != NULL;
+		any_space |= shading_texture_space(s->materials.materials[i].shading.model);
+	}
 	if (!any_ao)
 		cli_warning("'%s': no AO map, so the ambient term uses AO = 1", r->a.input);
+	if (any_space && !s->units_given)
+		cli_warning("'%s': no [asset] units_per_mm, so the skin models take the mesh to be in metres "
+			    "(units_per_mm = %g); their scattering is in mm", r->a.input, RENDER_UNITS_PER_MM);
+}
+
+/* The skin materials' texture-space light for the render's suns, when any material needs it. */
+static int light_skin(struct render_run *r, const struct render_options *opt, int with_ambient,
+		      int all_skin, struct error *err)
+{
+	struct skin_light_options so;
+	int i;
+
+	memset(&so, 0, sizeof(so));
+	so.resolution = r->a.texture_size;
+	so.all_skin = all_skin;
+	so.sun_samples = opt->sun_samples;
+	so.sun_angular_diameter_deg = opt->sun_angular_diameter_deg;
+	so.threads = opt->threads;
+	if (skin_light_init(&r->skin, &r->scene, &so, err))
+		return -1;
+	r->skin_ready = 1;
+	for (i = 0; i < r->skin.nwarnings; i++)
+		cli_warning("%s", r->skin.warnings[i]);
+	if (!r->skin.nmats)
+		return 0;
+	return skin_light_irradiance(&r->skin, &r->scene, opt->suns, opt->nsuns, opt->sun_irradiance,
+				     opt->ambient_irradiance, with_ambient, &so, err);
 }
 
 static int render(struct render_run *r, struct error *err)
@@ -406,6 +450,9 @@ static int render(struct render_run *r, struct error *err)
 		opt.ambient_irradiance[k] = (float)e[k];
 	opt.sun_angular_diameter_deg = r->rig.sun_angular_diameter_deg;
 	opt.want_aovs = r->a.aov_path != NULL;
+	if (light_skin(r, &opt, 1, 0, err) || skin_light_pass(&r->skin, &r->scene, opt.threads, err))
+		return -1;
+	opt.skin = r->skin.nmats ? &r->skin : NULL;
 	return render_frames(&r->scene, &r->cam, &opt, &r->res, err);
 }
 
@@ -417,7 +464,7 @@ static void models_in_view(const struct render_run *r, char *out, size_t size)
 	int i, j, m;
 
 	out[0] = '\0';
-	for (m = 0; m < MODEL_BUILTIN_COUNT; m++)
+	for (m = 0; m < MODEL_COUNT; m++)
 		for (i = 0; i <= ms->nmaterials; i++) {
 			if (ms->materials[i].shading.model != (enum shading_model)m ||
 			    !r->res.stats.material_samples[i])

@@ -149,22 +149,89 @@ static int load_textures(struct material_set *ms, const struct asset *a,
 	return rc;
 }
 
-/* The model of one material: --model, else its 'model' key, else lambert. */
-static int material_model(const struct asset *a, const struct asset_material *am,
-			  const struct material_options *opt, enum shading_model *m, int *own,
-			  struct error *err)
+int material_is_skin(const struct asset_material *am)
 {
+	enum shading_model m;
+
+	return am->role == MATERIAL_SKIN || am->role == MATERIAL_FACE ||
+	       (am->model[0] && !shading_model_parse(am->model, &m) && shading_is_skin(m));
+}
+
+/*
+ * 1 when --model's override reaches material i (material.h,
+ * model_override); i = a->nmaterials is the default material.
+ */
+static int overridden(const struct asset *a, int i, const struct material_options *opt)
+{
+	int k;
+
+	if (!opt->model_override)
+		return 0;
+	if (!opt->override_skin_only || (i < a->nmaterials && material_is_skin(&a->materials[i])))
+		return 1;
+	for (k = 0; k < a->nmaterials; k++)
+		if (material_is_skin(&a->materials[k]))
+			return 0;
+	return 1;	/* no skin material: the override reaches every one */
+}
+
+/*
+ * Whether a material's model.* keys apply to model m: they are for its
+ * own model (its 'model' key, else lambert), so under an override only
+ * when the override is that model, or when both are skin models (which
+ * share skin.ini's parameters).
+ */
+static int own_params(const struct asset_material *am, enum shading_model m)
+{
+	enum shading_model own = MODEL_LAMBERT;
+
+	if (am->model[0] && shading_model_parse(am->model, &own))
+		return 0;
+	return own == m || (shading_is_skin(own) && shading_is_skin(m));
+}
+
+/* The model of one material: --model, else its 'model' key, else lambert. */
+static int material_model(const struct asset *a, int i, const struct material_options *opt,
+			  enum shading_model *m, int *own, struct error *err)
+{
+	const struct asset_material *am = &a->materials[i];
+
 	*own = 1;
 	if (!am->model[0]) {
 		*m = MODEL_LAMBERT;
 	} else if (shading_model_parse(am->model, m)) {
-		return error_set(err, ERR_FORMAT,
-				 "%s:%d: unknown model '%s' for material '%s' (lambert, wrap, blinn_phong, "
-				 "hair, cloth, sheen)", a->path, am->model_line, am->model, am->name);
+		return error_set(err, ERR_FORMAT, "%s:%d: unknown model '%s' for material '%s' (%s)", a->path,
+				 am->model_line, am->model, am->name, SHADING_MODEL_NAMES);
 	}
-	if (opt->model_override) {
-		*own = *m == opt->model;
+	if (overridden(a, i, opt)) {
+		*own = own_params(am, opt->model);
 		*m = opt->model;
+	}
+	return 0;
+}
+
+int material_set_model(struct material_set *ms, const struct asset *a, enum shading_model m,
+		       const char *shading_preset, struct error *err)
+{
+	int i;
+
+	for (i = 0; i <= ms->nmaterials; i++) {
+		struct render_material *rm = &ms->materials[i];
+		const struct asset_material *am = i < ms->nmaterials ? &a->materials[i] : NULL;
+		const unsigned maps = SHADING_NEEDS_SPECULAR | SHADING_NEEDS_MASK;
+		int own = am && own_params(am, m);
+
+		if (!rm->overridden)
+			continue;
+		if (shading_init(&rm->shading, m, shading_preset, own ? am->params : NULL,
+				 own ? am->nparams : 0, a->path, err))
+			return -1;
+		/* the default material has no maps, so it reads none it lacks */
+		if (am && (shading_needs(&rm->shading) & maps & ~rm->needs))
+			return error_set(err, ERR_INVALID, "material '%s': model '%s' reads a map that was not loaded",
+					 rm->name, shading_model_name(m));
+		rm->needs = shading_needs(&rm->shading);
+		rm->horizon = shading_horizon(&rm->shading);
 	}
 	return 0;
 }
@@ -181,7 +248,8 @@ static int material_setup(struct material_set *ms, const struct asset *a, int i,
 	rm->am = am;
 	snprintf(rm->name, sizeof(rm->name), "%s", am->name);
 	rm->role = am->role;
-	if (material_model(a, am, opt, &model, &own, err))
+	rm->overridden = overridden(a, i, opt);
+	if (material_model(a, i, opt, &model, &own, err))
 		return -1;
 	/* a material's model.* keys are for its own model; --model NAME sets another aside */
 	if (shading_init(&rm->shading, model, opt->shading_preset, own ? am->params : NULL,
@@ -265,7 +333,8 @@ int material_set_load(struct material_set *ms, const struct asset *a,
 	free(slots);
 	def = &ms->materials[a->nmaterials];
 	snprintf(def->name, sizeof(def->name), "(no material)");
-	if (shading_init(&def->shading, opt->model_override ? opt->model : MODEL_LAMBERT,
+	def->overridden = overridden(a, a->nmaterials, opt);
+	if (shading_init(&def->shading, def->overridden ? opt->model : MODEL_LAMBERT,
 			 opt->shading_preset, NULL, 0, a->path, err)) {
 		material_set_release(ms);
 		return -1;

@@ -14,27 +14,14 @@
 #include "core/clock.h"
 #include "core/sampling.h"
 #include "render/render.h"
+#include "render/skin_albedo.h"
+#include "render/skin_light.h"
+#include "render/sun_disc.h"
 #include "scene/tangents.h"
 
 #define TILE 16
 #define TILE_PIXELS (TILE * TILE)
 #define PI 3.14159265358979323846
-
-/* A sun, with what its disc samples need. */
-struct sun {
-	struct vec3 l, t, b;	/* towards its centre; a basis around it */
-	float one_minus_cos;	/* 1 - cos of the disc's angular radius (2 sin^2(r / 2): exact for small suns) */
-};
-
-/*
- * A point of the sun's disc, ready for any sun of the render's diameter:
- * the in-plane offset (x, y) s and the along-axis part 1 - m of a unit
- * direction (sun_disc_set()).
- */
-struct disc_point {
-	float x, y, axial;
-};
-#define DISC_ROTATIONS 256
 
 /* One camera sample's hit, ready to shade under any sun. */
 struct sample_point {
@@ -51,6 +38,10 @@ struct sample_point {
 	float visibility;		/* for this sun, without rays: 1 past the terminator, 0 below the horizon */
 	float b1, b2;			/* barycentrics of the hit (the terminator lift) */
 	int back;			/* the camera sees the triangle's back */
+	/* a texture-space skin model's (skin_light.h): */
+	int skin;			/* 1: its diffuse light is read from opt->skin */
+	float post[3];			/* albedo^(1 - mix), the post-scatter factor */
+	float skin_ambient[3];		/* the shadow view: post * the diffused ambient light */
 };
 
 /* Per-pixel sums of a tile, floats per pixel: see acc_layout(). */
@@ -75,7 +66,7 @@ struct render_ctx {
 	struct render_result *res;
 	struct sun *suns;
 	struct disc_point *disc;	/* aa^2 * sun_samples points of the sun's disc */
-	float rotation[DISC_ROTATIONS][2];	/* cos, sin of the per-pixel turns of the set */
+	float rotation[SUN_DISC_ROTATIONS][2];	/* cos, sin of the per-pixel turns of the set */
 	struct acc_layout lay;
 	int ntx, nty;
 };
@@ -123,24 +114,7 @@ static float clamp01(float x)
 	return x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
 }
 
-/* RGB of a texture sample whatever its channels: grey (and grey + alpha) repeat the first. */
-static void sample_rgb(const struct material_texture *t, float u, float v, float lod, float rgb[3])
-{
-	float px[4];
-	float tu, tv;
-
-	material_uv(t, u, v, &tu, &tv);
-	mipmap_sample(&t->mip, tu, tv, lod, px);
-	if (t->mip.channels >= 3) {
-		rgb[0] = px[0];
-		rgb[1] = px[1];
-		rgb[2] = px[2];
-	} else {
-		rgb[0] = rgb[1] = rgb[2] = px[0];
-	}
-}
-
-/* sample_rgb() of two maps of one shape and UV transform, reading the taps once. */
+/* material_sample_rgb() of two maps of one shape and UV transform, reading the taps once. */
 static void sample_rgb_pair(const struct material_texture *a, const struct material_texture *b,
 			    float u, float v, float lod, float rgb_a[3], float rgb_b[3])
 {
@@ -158,15 +132,6 @@ static void sample_rgb_pair(const struct material_texture *a, const struct mater
 	rgb_b[0] = pb[0];	/* a normal map has at least 3 channels (texture.c refuses fewer) */
 	rgb_b[1] = pb[1];
 	rgb_b[2] = pb[2];
-}
-
-static float sample_first(const struct material_texture *t, float u, float v, float lod)
-{
-	float px[4], tu, tv;
-
-	material_uv(t, u, v, &tu, &tv);
-	mipmap_sample(&t->mip, tu, tv, lod, px);
-	return px[0];
 }
 
 /* The level of detail of texture t for the footprint (du, dv per pixel step in x and y). */
@@ -208,21 +173,26 @@ static struct vec3 interp3(const float *c, float b0, float b1, float b2)
 }
 
 /*
- * A tangent-space normal from the map, in the MikkTSpace frame (t, b, n):
- * n_ts = 2 c - 1.  A zero, non-finite or below-horizon (z <= 0) value
- * keeps the interpolated normal; returns 1 then, to be counted.
+ * A texture-space skin sample's sun-independent part: the post-scatter
+ * factor (skin_albedo.h) and its shadow view, the diffused ambient light
+ * when the lightmaps hold it, else the talk's unblurred ambient term.
  */
-static int map_normal(const float rgb[3], struct vec3 t, struct vec3 b, struct vec3 *n)
+static void skin_setup(const struct render_ctx *c, struct sample_point *sp, const struct skin_params *p)
 {
-	float x = 2.0f * rgb[0] - 1.0f, y = 2.0f * rgb[1] - 1.0f, z = 2.0f * rgb[2] - 1.0f;
-	float len2 = x * x + y * y + z * z;
-	struct vec3 m;
+	const struct render_options *opt = c->opt;
+	const struct skin_light *sl = opt->skin;
+	int ch;
 
-	if (!(len2 > 1e-12f && len2 < FLT_MAX && z > 0.0f))
-		return 1;
-	m = v3_add(v3_add(v3_scale(t, x), v3_scale(b, y)), v3_scale(*n, z));
-	*n = v3_normalize_or(m, *n);
-	return 0;
+	for (ch = 0; ch < 3; ch++)
+		sp->post[ch] = skin_albedo_factor(sp->in.albedo[ch], 1.0 - p->albedo_mix);
+	if (sl->has_ambient) {
+		skin_light_read(sl, sp->material, sl->nsuns, sp->in.u, sp->in.v_coord, sp->skin_ambient);
+		for (ch = 0; ch < 3; ch++)
+			sp->skin_ambient[ch] *= sp->post[ch];
+	} else {
+		for (ch = 0; ch < 3; ch++)
+			sp->skin_ambient[ch] = opt->ambient_irradiance[ch] * sp->ao * sp->in.albedo[ch];
+	}
 }
 
 /* Everything about one camera hit that does not depend on the sun. */
@@ -268,7 +238,7 @@ static void shade_setup(const struct render_ctx *c, const struct RTCRayHit *h,
 	} else if (rm->tex[MAP_DIFFUSE]) {
 		const struct material_texture *t = rm->tex[MAP_DIFFUSE];
 
-		sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), in->albedo);
+		material_sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), in->albedo);
 	} else {
 		for (k = 0; k < 3; k++)
 			in->albedo[k] = rm->albedo[k];
@@ -280,21 +250,21 @@ static void shade_setup(const struct render_ctx *c, const struct RTCRayHit *h,
 	if ((rm->needs & SHADING_NEEDS_SPECULAR) && rm->tex[MAP_SPECULAR]) {
 		const struct material_texture *t = rm->tex[MAP_SPECULAR];
 
-		sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), in->specular);
+		material_sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), in->specular);
 	}
 	in->mask = 1.0f;
 	in->mask_given = 0;
 	if ((rm->needs & SHADING_NEEDS_MASK) && rm->tex[MAP_MASK]) {
 		const struct material_texture *t = rm->tex[MAP_MASK];
 
-		in->mask = sample_first(t, in->u, in->v_coord, texture_lod(t, duv));
+		in->mask = material_sample_first(t, in->u, in->v_coord, texture_lod(t, duv));
 		in->mask_given = 1;
 	}
 	sp->ao = 1.0f;
 	if (rm->tex[MAP_AO]) {
 		const struct material_texture *t = rm->tex[MAP_AO];
 
-		sp->ao = clamp01(sample_first(t, in->u, in->v_coord, texture_lod(t, duv)));
+		sp->ao = clamp01(material_sample_first(t, in->u, in->v_coord, texture_lod(t, duv)));
 	}
 
 	/* the frame and the mapped normal of the front side; a back face sees them negated */
@@ -310,8 +280,8 @@ static void shade_setup(const struct render_ctx *c, const struct RTCRayHit *h,
 		const struct material_texture *t = rm->tex[MAP_NORMAL];
 
 		if (!pair)
-			sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), mapped);
-		ts->fallback_normals += (size_t)map_normal(mapped, in->t, in->b, &in->n);
+			material_sample_rgb(t, in->u, in->v_coord, texture_lod(t, duv), mapped);
+		ts->fallback_normals += (size_t)material_map_normal(mapped, in->t, in->b, &in->n);
 	}
 	back = v3_dot(ng, cr->dir) > 0.0f;
 	sp->back = back;
@@ -322,36 +292,9 @@ static void shade_setup(const struct render_ctx *c, const struct RTCRayHit *h,
 	}
 	in->ng = ni;
 	sp->ng = ng;
-}
-
-/*
- * The hit lifted onto the smooth surface the vertex normals describe
- * (Hanika 2021, "Hacking the Shadow Terminator", Ray Tracing Gems II
- * ch. 4): each corner's tangent plane is where the surface would be near
- * that corner; P' = P - sum_i b_i min(0, (P - p_i) . n_i) n_i moves P out
- * onto them, never in.  A faceted sphere's shadow ray near the terminator
- * then clears the neighbouring facets instead of shadowing in a
- * staircase along them; flat and creased surfaces (n_i = the facet's
- * normal) do not move.
- */
-static void terminator_lift(const struct render_scene *s, const struct sample_point *sp, double out[3])
-{
-	const float *cn = s->corner_normals + 9 * (size_t)sp->tri, *h = s->tris[sp->tri].corner_height;
-	float b[3] = { 1.0f - sp->b1 - sp->b2, sp->b1, sp->b2 }, flip = sp->back ? -1.0f : 1.0f;
-	/* (P - p_i) . n_i = sum_j b_j (p_j - p_i) . n_i, from the triangle's table */
-	float d[3] = { b[1] * h[0] + b[2] * h[1], b[0] * h[2] + b[2] * h[3], b[0] * h[4] + b[1] * h[5] };
-	float lift[3] = { 0.0f, 0.0f, 0.0f };
-	int i, k;
-
-	for (i = 0; i < 3; i++) {
-		float di = flip * d[i];
-
-		if (di < 0.0f)
-			for (k = 0; k < 3; k++)
-				lift[k] -= b[i] * di * flip * cn[3 * i + k];
-	}
-	for (k = 0; k < 3; k++)
-		out[k] = sp->p[k] + lift[k];
+	sp->skin = c->opt->skin && shading_texture_space(rm->shading.model);
+	if (sp->skin)
+		skin_setup(c, sp, &rm->shading.skin);
 }
 
 /*
@@ -366,55 +309,11 @@ static struct vec3 shadow_origin(const struct render_scene *s, struct sample_poi
 	if (!sp->have_origin) {
 		double p[3];
 
-		terminator_lift(s, sp, p);
+		render_scene_lift(s, sp->tri, sp->b1, sp->b2, sp->back, sp->p, p);
 		sp->origin = ray_offset_origin(p, sp->ng, sp->magnitude);
 		sp->have_origin = 1;
 	}
 	return sp->origin;
-}
-
-/*
- * The render's points of the sun's disc: uniform over the cone of
- * half-angle theta_max.  The concentric disc point (x, y) of the cosine
- * map (its Malley lift is not used) has r^2 = x^2 + y^2 uniform, and the
- * cone's solid angle grows as 1 - cos(theta), so 1 - cos(theta) = r^2 (1
- * - cos(theta_max)) is uniform in solid angle (pbrt's UniformSampleCone
- * with the concentric map, which keeps the Sobol points' strata).  With
- * m = r^2 (1 - cos(theta_max)): cos(theta) = 1 - m, sin(theta) / r =
- * sqrt((1 - cos(theta_max)) (2 - m)), no cancellation for small suns.
- * One Owen-scrambled Sobol set per render; each pixel turns it by one of
- * DISC_ROTATIONS angles its index's hash picks, which keeps the strata
- * (a rotation keeps areas) and costs four multiplications a ray.
- */
-static void sun_disc_set(struct render_ctx *c, int npoints, float one_minus_cos)
-{
-	int k;
-
-	for (k = 0; k < npoints; k++) {
-		float u0, u1, x, y, z, m, sn;
-
-		sobol_owen_2d((uint32_t)k, 0x5a17u, &u0, &u1);
-		sample_cosine_hemisphere_fast(u0, u1, &x, &y, &z);
-		m = (x * x + y * y) * one_minus_cos;
-		sn = sqrtf(one_minus_cos * (2.0f - m));
-		c->disc[k].x = x * sn;
-		c->disc[k].y = y * sn;
-		c->disc[k].axial = 1.0f - m;
-	}
-	for (k = 0; k < DISC_ROTATIONS; k++) {
-		double a = 2.0 * PI * ((double)k + 0.5) / DISC_ROTATIONS;
-
-		c->rotation[k][0] = (float)cos(a);
-		c->rotation[k][1] = (float)sin(a);
-	}
-}
-
-/* Point j of the disc set turned by rotation (c, s), for this sun. */
-static struct vec3 sun_disc_dir(const struct sun *sun, const struct disc_point *p, const float *rot)
-{
-	float x = rot[0] * p->x - rot[1] * p->y, y = rot[1] * p->x + rot[0] * p->y;
-
-	return v3_add(v3_scale(sun->l, p->axial), v3_add(v3_scale(sun->t, x), v3_scale(sun->b, y)));
 }
 
 /* Shadow rays of every hit that faces sun k, then its direct term, accumulated. */
@@ -455,7 +354,7 @@ static void shade_sun(const struct render_ctx *c, struct thread_scratch *ts, int
 
 			if (sun->one_minus_cos > 0.0f)
 				d = sun_disc_dir(sun, &c->disc[sample * S + q],
-						 c->rotation[hash_u32((uint32_t)pixel_index[i]) % DISC_ROTATIONS]);
+						 sun_disc_turn(c->rotation, (uint32_t)pixel_index[i]));
 			ray_set(&ts->shadow[nshadow++], shadow_origin(c->s, sp), d, INFINITY, sp->tri);
 		}
 	}
@@ -484,6 +383,25 @@ static void shade_sun(const struct render_ctx *c, struct thread_scratch *ts, int
 		sp->in.l = sun->l;
 		shade_eval(&rm->shading, &sp->in, &out);
 		a = ts->acc + (size_t)acc_index[i] * (size_t)lay->stride;
+		if (sp->skin) {
+			/* the diffused light (sun and ambient) from texture space, the specular unblurred */
+			float light[3];
+
+			skin_light_read(opt->skin, sp->material, k, sp->in.u, sp->in.v_coord, light);
+			for (ch = 0; ch < 3; ch++) {
+				float beauty = opt->sun_irradiance[ch] * vis * out.direct[ch] + sp->post[ch] * light[ch];
+
+				a[lay->sun + 3 * k + ch] += beauty;
+				if (k == 0) {
+					a[lay->shadow + ch] += sp->skin_ambient[ch];
+					a[lay->direct + ch] += beauty - sp->skin_ambient[ch];
+					a[lay->ambient + ch] += sp->skin_ambient[ch];
+				}
+			}
+			if (k == 0)
+				a[lay->vis] += vis;
+			continue;
+		}
 		for (ch = 0; ch < 3; ch++) {
 			float direct = opt->sun_irradiance[ch] * vis * out.direct[ch];
 			float ambient = opt->ambient_irradiance[ch] * sp->ao * sp->in.albedo[ch] *
@@ -636,6 +554,25 @@ static int validate(const struct camera *cam, const struct render_options *opt, 
 	return 0;
 }
 
+/* Every texture-space skin material in use has its light, for these suns. */
+static int validate_skin(const struct render_scene *s, const struct render_options *opt, struct error *err)
+{
+	const struct material_set *ms = &s->materials;
+	size_t t;
+
+	for (t = 0; t < s->mesh.ntris; t++) {
+		int i = s->tri_material[t];
+
+		if (!shading_texture_space(ms->materials[i].shading.model))
+			continue;
+		if (!skin_light_has(opt->skin, i) || opt->skin->nsuns != opt->nsuns)
+			return error_set(err, ERR_INVALID, "material '%s' (%s) has no texture-space light for "
+					 "these %d suns (skin_light.h)", ms->materials[i].name,
+					 shading_model_name(ms->materials[i].shading.model), opt->nsuns);
+	}
+	return 0;
+}
+
 static int alloc_result(struct render_result *res, const struct camera *cam,
 			const struct render_options *opt, int nmaterials, struct error *err)
 {
@@ -691,12 +628,12 @@ int render_frames(const struct render_scene *s, const struct camera *cam,
 	struct render_ctx c;
 	int nmaterials = s->materials.nmaterials + 1, ntiles, k, failed = 0, team = 1, npoints;
 	int threads = opt->threads > 0 ? opt->threads : omp_get_max_threads();
-	double half = 0.5 * opt->sun_angular_diameter_deg * PI / 180.0, t0, wall, busy = 0.0;
+	double t0, wall, busy = 0.0;
 	double primary_s = 0.0, shading_s = 0.0, shadow_s = 0.0;
 	double primary_cpu = 0.0, shading_cpu = 0.0, shadow_cpu = 0.0;
 
 	memset(res, 0, sizeof(*res));
-	if (validate(cam, opt, err))
+	if (validate(cam, opt, err) || validate_skin(s, opt, err))
 		return -1;
 	if (alloc_result(res, cam, opt, nmaterials, err)) {
 		render_result_release(res);
@@ -715,11 +652,8 @@ int render_frames(const struct render_scene *s, const struct camera *cam,
 		render_result_release(res);
 		return error_set(err, ERR_NOMEM, "out of memory for %d suns", opt->nsuns);
 	}
-	for (k = 0; k < opt->nsuns; k++) {
-		c.suns[k].l = v3_normalize_or(opt->suns[k], v3(0, 1, 0));
-		v3_basis(c.suns[k].l, &c.suns[k].t, &c.suns[k].b);
-		c.suns[k].one_minus_cos = (float)(2.0 * sin(0.5 * half) * sin(0.5 * half));
-	}
+	for (k = 0; k < opt->nsuns; k++)
+		c.suns[k] = sun_make(opt->suns[k], opt->sun_angular_diameter_deg);
 	npoints = opt->aa * opt->aa * opt->sun_samples;
 	c.disc = malloc((size_t)npoints * sizeof(*c.disc));
 	if (!c.disc) {
@@ -727,7 +661,8 @@ int render_frames(const struct render_scene *s, const struct camera *cam,
 		render_result_release(res);
 		return error_set(err, ERR_NOMEM, "out of memory for the sun's disc samples");
 	}
-	sun_disc_set(&c, npoints, (float)(2.0 * sin(0.5 * half) * sin(0.5 * half)));
+	sun_disc_points(c.disc, npoints, sun_disc_one_minus_cos(opt->sun_angular_diameter_deg));
+	sun_disc_rotations(c.rotation);
 	ntiles = c.ntx * c.nty;
 	t0 = clock_wall_seconds();
 	#pragma omp parallel num_threads(threads) \

@@ -32,6 +32,7 @@
 #include "core/vec.h"
 #include "render/camera.h"
 #include "render/render_scene.h"
+#include "render/skin_light.h"
 
 #define RENDER_MAX_AA 16
 #define RENDER_MAX_SUN_SAMPLES 64
@@ -47,6 +48,12 @@ struct render_options {
 	float ambient_irradiance[3];	/* E_ambient */
 	double sun_angular_diameter_deg;	/* 0 = a point: hard shadows */
 	int want_aovs;
+	/*
+	 * The texture-space light of the skin materials (skin_light.h), lit
+	 * for exactly these suns: every material in use whose model is a
+	 * texture-space one must have it.  NULL when none is.
+	 */
+	const struct skin_light *skin;
 };
 
 /* The AOV layers, in the order the multi-layer EXR writes them. */

@@ -221,6 +221,8 @@ int render_scene_load(struct render_scene *s, const char *path,
 		snprintf(s->materials.warnings[s->materials.nwarnings++], sizeof(s->materials.warnings[0]),
 			 "'%.300s': its MTL file cannot be read; default materials", s->asset.mesh);
 	mesh_bounds(&s->mesh, s->lo, s->hi);
+	s->units_given = s->asset.units_per_mm > 0.0;
+	s->units_per_mm = s->units_given ? s->asset.units_per_mm : RENDER_UNITS_PER_MM;
 	ro.threads = opt->threads;
 	if (ray_scene_init(&s->rays, &s->mesh, &ro, err))
 		goto fail;
