@@ -24,6 +24,7 @@
 #include "io/color.h"
 #include "io/image_io.h"
 #include "io/rig.h"
+#include "render/compare_write.h"
 #include "render/display.h"
 #include "render/render.h"
 #include "render/render_write.h"
@@ -46,12 +47,14 @@ struct render_args {
 	int sweep;			/* 0: the rig's sun only */
 	double exposure;
 	int texture_size;		/* --texture-size N; 0 = each skin material's own */
+	int compare;			/* --compare: every skin approach (render/compare.h) */
+	int view_given;
 	int json, threads, aa, sun_samples, help_shown;
 };
 
 enum { O_OUTPUT = 'o', O_RIG = 256, O_MODEL, O_CAMERA, O_YAW, O_PITCH, O_FOV, O_SIZE, O_AA,
        O_SUN_SAMPLES, O_VIEW, O_SWEEP, O_EXPOSURE, O_DISPLAY, O_VIEW_TRANSFORM, O_EXR, O_AOV,
-       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS, O_TEXTURE_SIZE };
+       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS, O_TEXTURE_SIZE, O_COMPARE };
 
 static const struct cli_option render_options[] = {
 	{ "output", 'o', "FILE", O_OUTPUT, "the display image to write, .png (required)" },
@@ -60,6 +63,10 @@ static const struct cli_option render_options[] = {
 	  "blinn_phong, hair, cloth, sheen, or a skin model: skin.lambert, skin.sog,\n"
 	  "skin.12tap_separate, skin.12tap_combined, skin.bent_normals, skin.blended_normals,\n"
 	  "skin.reference (default: each material's own)" },
+	{ "compare", 0, NULL, O_COMPARE, "every skin approach on the skin materials (skin.lambert, sog,\n"
+	  "12tap_separate, 12tap_combined, bent_normals, blended_normals,\n"
+	  "reference): a sheet with each one's difference from skin.reference,\n"
+	  "a table (or --format json) of their times and errors" },
 	{ "texture-size", 0, "N", O_TEXTURE_SIZE, "the skin models' texture-space passes over N x N texels\n"
 	  "(default: each material's resolution, else its diffuse map's size)" },
 	{ "camera", 0, "NAME", O_CAMERA, "front (default), three-quarter, side or back" },
@@ -174,6 +181,7 @@ static int on_render_option(void *ctx, int id, const char *value)
 		if ((k = cli_pick_name(value, views, 3)) < 0)
 			return cli_usage_error("render", "--view takes sun, shadow or both, not '%s'", value);
 		a->views = (enum view_choice)k;
+		a->view_given = 1;
 		break;
 	case O_SWEEP:
 		if (cli_parse_int(value, 2, RENDER_MAX_SUNS, &v))
@@ -190,6 +198,9 @@ static int on_render_option(void *ctx, int id, const char *value)
 		if ((k = cli_pick_name(value, formats, 2)) < 0)
 			return cli_usage_error("render", "--format takes text or json, not '%s'", value);
 		a->json = k == 1;
+		break;
+	case O_COMPARE:
+		a->compare = 1;
 		break;
 	case O_TEXTURE_SIZE:
 		if (cli_parse_int(value, SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, &v))
@@ -240,6 +251,11 @@ static int parse_args(int argc, char **argv, struct render_args *a)
 		return cli_usage_error("render", "--aov '%s': the AOV layers are an .exr", a->aov_path);
 	if (a->html_path && !a->sweep)
 		return cli_usage_error("render", "--html writes the sweep's page: give --sweep N too");
+	if (a->compare && a->model_given)
+		return cli_usage_error("render", "--compare renders every skin model: leave out --model");
+	if (a->compare && (a->exr_path || a->aov_path || a->view_given))
+		return cli_usage_error("render", "--compare shows the sun view of every approach: leave out %s",
+				       a->exr_path ? "--exr" : a->aov_path ? "--aov" : "--view");
 	if (a->html_path && !has_extension(a->html_path, ".html"))
 		return cli_usage_error("render", "--html '%s': the sweep page is an .html", a->html_path);
 	outs[0] = a->out_path;
@@ -265,6 +281,7 @@ struct render_run {
 	struct render_result res;
 	struct skin_light skin;			/* the skin materials' texture-space light */
 	int skin_ready;
+	struct compare_result cmp;		/* --compare */
 	struct display disp;
 	struct image sheet;
 	struct render_frame frames[RENDER_MAX_SUNS + 1];	/* what the sheet and the page show */
@@ -289,6 +306,7 @@ static void run_release(struct render_run *r)
 	render_result_release(&r->res);
 	if (r->skin_ready)
 		skin_light_release(&r->skin);
+	compare_result_release(&r->cmp);
 	free(r->suns);
 	if (r->scene_loaded)
 		render_scene_release(&r->scene);
@@ -327,8 +345,10 @@ static int load(struct render_run *r, struct error *err)
 		return -1;
 	memset(&so, 0, sizeof(so));
 	so.materials.colors = r->colors;
-	so.materials.model_override = r->a.model_given;
-	so.materials.model = r->a.model;
+	so.materials.model_override = r->a.model_given || r->a.compare;
+	so.materials.override_skin_only = r->a.compare;
+	/* --compare loads with a texture-space model, then switches (they all read the same maps) */
+	so.materials.model = r->a.compare ? MODEL_SKIN_REFERENCE : r->a.model;
 	so.threads = r->a.threads;
 	if (render_scene_load(&r->scene, r->a.input, &so, err))
 		return -1;
@@ -450,7 +470,25 @@ static int render(struct render_run *r, struct error *err)
 		opt.ambient_irradiance[k] = (float)e[k];
 	opt.sun_angular_diameter_deg = r->rig.sun_angular_diameter_deg;
 	opt.want_aovs = r->a.aov_path != NULL;
-	if (light_skin(r, &opt, 1, 0, err) || skin_light_pass(&r->skin, &r->scene, opt.threads, err))
+	if (r->a.compare) {
+		struct compare_options co;
+
+		memset(&co, 0, sizeof(co));
+		co.render = opt;
+		co.skin.resolution = r->a.texture_size;
+		if (compare_run(&r->scene, &r->cam, &co, &r->cmp, err))
+			return -1;
+		for (k = 0; k < r->cmp.nwarnings; k++)
+			cli_warning("%s", r->cmp.warnings[k]);
+		return 0;
+	}
+	/*
+	 * The skin lightmaps of the ambient alone make the shadow view's
+	 * diffused ambient; without that view (or the AOVs), the shadow frame
+	 * takes the unblurred ambient term and one pass per sun is saved.
+	 */
+	if (light_skin(r, &opt, (r->a.views != VIEW_SUN && !r->a.sweep) || opt.want_aovs, 0, err) ||
+	    skin_light_pass(&r->skin, &r->scene, opt.threads, err))
 		return -1;
 	opt.skin = r->skin.nmats ? &r->skin : NULL;
 	return render_frames(&r->scene, &r->cam, &opt, &r->res, err);
@@ -537,6 +575,40 @@ static int compose_sheet(struct render_run *r, struct error *err)
 	return 0;
 }
 
+/* Where the skin models' mm came from, for the compare's caption and table. */
+static void units_text(const struct render_run *r, char *out, size_t size)
+{
+	snprintf(out, size, "units_per_mm %g (%s)", r->scene.units_per_mm,
+		 r->scene.units_given ? "the asset's" : "the default: no [asset] units_per_mm");
+}
+
+/* --compare's sheet: the approaches and their heat maps (compare_write.h). */
+static int compose_compare_sheet(struct render_run *r, struct error *err)
+{
+	struct render_picture pic;
+	char shown[160], units[160], caption[800];
+	double t0 = clock_wall_seconds();
+	int k;
+
+	render_title(r->title, sizeof(r->title), r->a.input, r->rig.path, "compare");
+	display_describe(&r->disp, shown, sizeof(shown));
+	units_text(r, units, sizeof(units));
+	snprintf(caption, sizeof(caption), "texture space %dx%d, %s; errors in linear RGB over covered pixels; %s",
+		 r->cmp.texture_width, r->cmp.texture_height, units, shown);
+	memset(&pic, 0, sizeof(pic));
+	pic.display = &r->disp;
+	pic.title = r->title;
+	pic.caption = caption;
+	pic.threads = r->cmp.threads;
+	if (compare_write_sheet(&r->cmp, &pic, &r->sheet, err))
+		return -1;
+	for (k = 0; r->a.sweep && k < r->a.sweep; k++)
+		snprintf(r->labels[k], sizeof(r->labels[k]), "azimuth %.0f\xc2\xb0",
+			 render_sun_azimuth_deg(r->suns[k]));
+	r->tonemap_ms = 1e3 * (clock_wall_seconds() - t0);
+	return 0;
+}
+
 static int write_outputs(struct render_run *r, struct error *err)
 {
 	const struct render_args *a = &r->a;
@@ -590,12 +662,18 @@ static int write_outputs(struct render_run *r, struct error *err)
 	}
 	if (a->html_path) {
 		struct render_picture pic;
+		const char *labels[RENDER_MAX_SUNS];
+		int k;
 
 		memset(&pic, 0, sizeof(pic));
 		pic.display = &r->disp;
 		pic.title = r->title;
-		pic.threads = r->res.stats.threads;
-		if (render_write_sweep_html_into(r->html_tmp, a->html_path, r->frames, r->nframes, &pic, err))
+		pic.threads = a->compare ? r->cmp.threads : r->res.stats.threads;
+		for (k = 0; k < a->sweep; k++)
+			labels[k] = r->labels[k];
+		if (a->compare ? compare_write_sweep_html_into(r->html_tmp, a->html_path, &r->cmp, a->sweep, labels,
+							       &pic, err)
+			       : render_write_sweep_html_into(r->html_tmp, a->html_path, r->frames, r->nframes, &pic, err))
 			return -1;
 	}
 	if (fs_commit(r->out_tmp, a->out_path, err))
@@ -710,6 +788,65 @@ static void print_summary(const struct render_run *r, double total_ms)
 			       shading_model_name(ms->materials[i].shading.model), material_pixels(r, i));
 }
 
+/* --compare --format json: exactly the object. */
+static int print_compare_json(const struct render_run *r)
+{
+	cJSON *root = cJSON_CreateObject(), *ref, *list;
+	char *text;
+	int k, ok = root != NULL;
+
+	ok = ok && cJSON_AddNumberToObject(root, "threads", r->cmp.threads) &&
+	     (ref = cJSON_AddObjectToObject(root, "reference")) != NULL &&
+	     cJSON_AddNumberToObject(ref, "ms", r->cmp.approach[COMPARE_REFERENCE].total_ms) &&
+	     (list = cJSON_AddArrayToObject(root, "approaches")) != NULL;
+	for (k = 0; ok && k < COMPARE_APPROACHES; k++) {
+		const struct compare_approach *ap = &r->cmp.approach[k];
+		cJSON *o;
+
+		ok = (o = cJSON_CreateObject()) != NULL && cJSON_AddItemToArray(list, o) &&
+		     cJSON_AddStringToObject(o, "model", shading_model_name(ap->model)) &&
+		     cJSON_AddNumberToObject(o, "texture_ms", ap->texture_ms) &&
+		     cJSON_AddNumberToObject(o, "final_ms", ap->final_ms) &&
+		     cJSON_AddNumberToObject(o, "total_ms", ap->total_ms) &&
+		     cJSON_AddNumberToObject(o, "rmse_vs_reference", ap->rmse_vs_reference) &&
+		     cJSON_AddNumberToObject(o, "max_vs_reference", ap->max_vs_reference) &&
+		     cJSON_AddNumberToObject(o, "rmse_vs_sog", ap->rmse_vs_sog) &&
+		     cJSON_AddNumberToObject(o, "terminator_red_minus_blue", ap->terminator_red_minus_blue);
+	}
+	text = ok ? cJSON_Print(root) : NULL;
+	cJSON_Delete(root);
+	if (!text)
+		return -1;
+	printf("%s\n", text);
+	free(text);
+	return 0;
+}
+
+/* --compare's table on stdout (unless -q). */
+static void print_compare_table(const struct render_run *r)
+{
+	char units[160];
+	int k;
+
+	if (cli_verbosity < 1)
+		return;
+	units_text(r, units, sizeof(units));
+	printf("compare '%s' %dx%d (%dx%d samples per pixel), texture space %dx%d, %s, %d threads\n",
+	       r->a.input, r->cam.width, r->cam.height, r->a.aa, r->a.aa, r->cmp.texture_width,
+	       r->cmp.texture_height, units, r->cmp.threads);
+	printf("set-up once per asset (texel G-buffers, stretch maps): %.1f ms; the lightmaps, shared: %.1f ms\n",
+	       r->cmp.setup_ms, r->cmp.irradiance_ms);
+	printf("%-22s %10s %9s %9s %11s %10s %11s %14s\n", "model", "texture ms", "final ms", "total ms",
+	       "rmse vs ref", "max vs ref", "rmse vs sog", "terminator R-B");
+	for (k = 0; k < COMPARE_APPROACHES; k++) {
+		const struct compare_approach *ap = &r->cmp.approach[k];
+
+		printf("%-22s %10.1f %9.1f %9.1f %11.5f %10.4f %11.5f %14.4f\n", shading_model_name(ap->model),
+		       ap->texture_ms, ap->final_ms, ap->total_ms, ap->rmse_vs_reference, ap->max_vs_reference,
+		       ap->rmse_vs_sog, ap->terminator_red_minus_blue);
+	}
+}
+
 int cmd_render(int argc, char **argv)
 {
 	struct render_run r;
@@ -731,7 +868,7 @@ int cmd_render(int argc, char **argv)
 	}
 	r.load_ms = 1e3 * (clock_wall_seconds() - r.t_start);
 	warn_scene(&r);
-	if (render(&r, &err) || compose_sheet(&r, &err)) {
+	if (render(&r, &err) || (r.a.compare ? compose_compare_sheet(&r, &err) : compose_sheet(&r, &err))) {
 		status = cli_fail(&err, EXIT_INPUT);
 		goto cleanup;
 	}
@@ -739,8 +876,10 @@ int cmd_render(int argc, char **argv)
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
-	if (r.a.json) {
-		if (print_json(&r, 1e3 * (clock_wall_seconds() - r.t_start))) {
+	if (r.a.compare && !r.a.json) {
+		print_compare_table(&r);
+	} else if (r.a.json) {
+		if (r.a.compare ? print_compare_json(&r) : print_json(&r, 1e3 * (clock_wall_seconds() - r.t_start))) {
 			error_set(&err, ERR_NOMEM, "out of memory for the JSON report");
 			status = cli_fail(&err, 0);
 		}
