@@ -780,8 +780,15 @@ static void print_summary(const struct render_run *r, double total_ms)
 	printf("  timings: load %.1f ms, primary %.1f ms, shading %.1f ms, shadow %.1f ms, "
 	       "tonemap %.1f ms (%d threads)\n", r->load_ms, st->primary_ms, st->shading_ms, st->shadow_ms,
 	       r->tonemap_ms, st->threads);
+	printf("  render passes' CPU time, all threads: primary %.1f ms, shading %.1f ms, shadow %.1f ms\n",
+	       st->primary_cpu_ms, st->shading_cpu_ms, st->shadow_cpu_ms);
 	printf("  rays: %zu primary, %zu shadow; %zu samples on the asset; %zu fallback normals\n",
 	       st->primary_rays, st->shadow_rays, st->covered_samples, st->fallback_normals);
+	if (r->skin_ready && r->skin.nmats)
+		printf("  skin texture space: set-up %.1f ms (texel G-buffers, stretch maps), lightmaps %.1f ms "
+		       "(%d per material, %zu rays), passes %.1f ms; units_per_mm %g (%s)\n", r->skin.setup_ms,
+		       r->skin.irradiance_ms, r->skin.nlights, r->skin.rays, r->skin.pass_ms, r->scene.units_per_mm,
+		       r->scene.units_given ? "the asset's" : "the default");
 	for (i = 0; i <= ms->nmaterials; i++)
 		if (i < ms->nmaterials || st->material_samples[i])
 			printf("  material '%s': %s, %.0f pixels\n", ms->materials[i].name,

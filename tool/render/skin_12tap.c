@@ -5,29 +5,83 @@
 #include "render/skin_12tap.h"
 #include "render/skin_profile.h"
 
-/* The kernel at texel coordinates (x, y) with texel sizes (su, sv) mm. */
+/* Four floats in one SSE register (a GCC / Clang vector extension; plain C elsewhere would need intrinsics). */
+typedef float v4sf __attribute__((vector_size(16)));
+
+/*
+ * The kernel at texel coordinates (x, y) with texel sizes (su, sv) mm.
+ * A tap whose four bilinear corners are all inside the map and valid (an
+ * island's interior: nearly all of them) is read directly, from the
+ * packed RGBA copy when the lightmap has one; the others go through
+ * skin_tap_bilinear(), which drops the corners it may not read.
+ */
 static int taps_at(const struct skin_lightmap *lm, double x, double y, double su, double sv,
 		   double scale_mm, float out[3])
 {
-	double kx = scale_mm / su, ky = scale_mm / sv;
-	float acc[3] = { 0, 0, 0 }, used[3] = { 0, 0, 0 };
-	int i, c, any = 0;
+	const float kx = (float)(scale_mm / su), ky = (float)(scale_mm / sv), xf = (float)x, yf = (float)y;
+	const int w = lm->width, h = lm->height;
+	/* sums as scalars, so they stay in registers (an array whose address the slow path takes would not) */
+	float ar = 0, ag = 0, ab = 0, ur = 0, ug = 0, ub = 0;
+	v4sf acc4 = { 0, 0, 0, 0 }, used4 = { 0, 0, 0, 0 };
+	int i, any = 0;
 
 	for (i = 0; i < SKIN_12TAP; i++) {
-		float a[3] = { 0, 0, 0 };
-		float b = skin_tap_bilinear(lm->irradiance, 3, lm->valid, lm->width, lm->height,
-					    x + skin_12tap_offset[i][0] * kx,
-					    y - skin_12tap_offset[i][1] * ky, a);
+		const float wr = (float)skin_12tap_weight[i][0], wg = (float)skin_12tap_weight[i][1];
+		const float wb = (float)skin_12tap_weight[i][2];
+		float tx = xf + (float)skin_12tap_offset[i][0] * kx, ty = yf - (float)skin_12tap_offset[i][1] * ky;
+		float fx0 = floorf(tx), fy0 = floorf(ty), a[3] = { 0, 0, 0 }, b;
+		int x0 = (int)fx0, y0 = (int)fy0;
+
+		if (fx0 >= 0.0f && fy0 >= 0.0f && x0 + 1 < w && y0 + 1 < h) {
+			size_t i0 = (size_t)y0 * (size_t)w + (size_t)x0;
+			const uint8_t *v = lm->valid + i0;
+
+			if (v[0] && v[1] && v[w] && v[w + 1]) {
+				const float *p0 = lm->irradiance + 3 * i0, *p1 = p0 + 3 * (size_t)w;
+				float fx = tx - fx0, fy = ty - fy0;
+				float b00 = (1.0f - fx) * (1.0f - fy), b01 = fx * (1.0f - fy);
+				float b10 = (1.0f - fx) * fy, b11 = fx * fy;
+
+				if (lm->rgba) {
+					/* four 4-wide loads and multiply-adds instead of twelve of each */
+					const v4sf *q0 = (const v4sf *)(lm->rgba + 4 * i0), *q1 = q0 + w;
+					const v4sf wv = { wr, wg, wb, 0.0f };
+
+					acc4 += wv * (b00 * q0[0] + b01 * q0[1] + b10 * q1[0] + b11 * q1[1]);
+					used4 += wv;
+					any = 1;
+					continue;
+				}
+				ar += wr * (b00 * p0[0] + b01 * p0[3] + b10 * p1[0] + b11 * p1[3]);
+				ag += wg * (b00 * p0[1] + b01 * p0[4] + b10 * p1[1] + b11 * p1[4]);
+				ab += wb * (b00 * p0[2] + b01 * p0[5] + b10 * p1[2] + b11 * p1[5]);
+				ur += wr;
+				ug += wg;
+				ub += wb;
+				any = 1;
+				continue;
+			}
+		}
+		b = skin_tap_bilinear(lm->irradiance, 3, lm->valid, w, h, tx, ty, a);
 		if (b == 0.0f)
 			continue;
 		any = 1;
-		for (c = 0; c < 3; c++) {
-			acc[c] += (float)skin_12tap_weight[i][c] * a[c];
-			used[c] += (float)skin_12tap_weight[i][c] * b;
-		}
+		ar += wr * a[0];
+		ag += wg * a[1];
+		ab += wb * a[2];
+		ur += wr * b;
+		ug += wg * b;
+		ub += wb * b;
 	}
-	for (c = 0; c < 3; c++)
-		out[c] = used[c] > 0.0f ? acc[c] / used[c] : 0.0f;
+	ar += acc4[0];
+	ag += acc4[1];
+	ab += acc4[2];
+	ur += used4[0];
+	ug += used4[1];
+	ub += used4[2];
+	out[0] = ur > 0.0f ? ar / ur : 0.0f;
+	out[1] = ug > 0.0f ? ag / ug : 0.0f;
+	out[2] = ub > 0.0f ? ab / ub : 0.0f;
 	return any;
 }
 

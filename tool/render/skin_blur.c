@@ -110,10 +110,26 @@ int skin_lightmap_prepare(struct skin_lightmap *lm, int width, int height, const
 	return 0;
 }
 
+int skin_lightmap_pack(struct skin_lightmap *lm, struct error *err)
+{
+	size_t n = (size_t)lm->width * (size_t)lm->height, i;
+
+	free(lm->rgba);
+	lm->rgba = aligned_alloc(16, 16 * (n ? n : 1));	/* a multiple of the alignment, as C11 asks */
+	if (!lm->rgba)
+		return error_set(err, ERR_NOMEM, "out of memory for a %dx%d lightmap", lm->width, lm->height);
+	for (i = 0; i < n; i++) {
+		memcpy(lm->rgba + 4 * i, lm->irradiance + 3 * i, 3 * sizeof(float));
+		lm->rgba[4 * i + 3] = 0.0f;
+	}
+	return 0;
+}
+
 void skin_lightmap_release(struct skin_lightmap *lm)
 {
 	if (!lm)
 		return;
+	free(lm->rgba);
 	free(lm->irradiance);
 	free(lm->covered);
 	free(lm->valid);

@@ -41,6 +41,8 @@ struct skin_lightmap {
 	float *irradiance;	/* 3 * w * h linear RGB, padded */
 	uint8_t *covered;	/* the caller's coverage (texels that are surface) */
 	uint8_t *valid;		/* covered and finite, or padded: what taps may read */
+	float *rgba;		/* NULL, or the irradiance 4 floats a texel, 16-byte aligned
+				   (skin_lightmap_pack: the 12-tap kernel reads it 4 wide) */
 };
 
 /*
@@ -51,6 +53,11 @@ struct skin_lightmap {
 int skin_lightmap_prepare(struct skin_lightmap *lm, int width, int height, const float *irradiance,
 			  const uint8_t *coverage, int pad_texels, struct error *err);
 void skin_lightmap_release(struct skin_lightmap *lm);	/* NULL-safe */
+/*
+ * lm->rgba <- the irradiance with a fourth float per texel (0), so a
+ * bilinear tap is four 4-wide loads; the same values as lm->irradiance.
+ */
+int skin_lightmap_pack(struct skin_lightmap *lm, struct error *err);
 
 /*
  * Fills the texels of out (channels per texel) that are valid but not
