@@ -52,7 +52,12 @@ const char *const skin_params_keys[] = {
 
 void skin_params_default(struct skin_params *p)
 {
-	static const double tint[3] = { 0.8, 0.3, 0.2 };
+	/*
+	 * Fitted on the Lee Perry-Smith head against skin.reference
+	 * (docs/skin.md, "Fitted defaults"): G and B by RMSE (least at 0),
+	 * R by the terminator's colour shift (the reference's at 1).
+	 */
+	static const double tint[3] = { 1.0, 0.0, 0.0 };
 
 	memset(p, 0, sizeof(*p));
 	memcpy(p->variance_mm2, skin_table14_variance_mm2, sizeof(p->variance_mm2));
