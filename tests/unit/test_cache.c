@@ -348,7 +348,7 @@ static void every_input_field_is_in_the_key(void)
 	in.threads = 7;	/* results are the same for any thread count: not in the key */
 	key_of(&in, NULL, again);
 	CHECK(!strcmp(base, again));
-	for (k = 0; k < 12; k++) {
+	for (k = 0; k < 13; k++) {
 		struct rule_values w = v;
 
 		changed = in;
@@ -366,6 +366,7 @@ static void every_input_field_is_in_the_key(void)
 		case 9: changed.packing = &packing; break;
 		case 10: changed.ao.path = changed.ao.display = "textures/hero_ao.png"; break;
 		case 11: changed.uv_scale[1] = 2.0f; break;
+		case 12: changed.uv_flip = 2; break;
 		}
 		key_of(&changed, NULL, other);
 		if (!strcmp(base, other))
