@@ -146,6 +146,7 @@ void check_cache_key_input(struct check_cache_key *k, const struct check_input *
 	check_cache_key_int(k, "channel", in->channel);
 	check_cache_key_int(k, "max_pixels", in->max_pixels);
 	check_cache_key_add(k, "uv_scale", in->uv_scale, sizeof(in->uv_scale));
+	check_cache_key_int(k, "uv_flip", in->uv_flip);
 	check_cache_key_int(k, "mesh", in->mesh != NULL);
 	if (in->mesh)	/* the mesh's own content is the caller's (check_cache_mesh_digest) */
 		check_cache_key_add(k, "tri_selected", in->tri_selected,

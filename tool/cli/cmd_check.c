@@ -32,6 +32,7 @@
 #include "cli/reports.h"
 #include "cli/staged.h"
 #include "cli/staged_inputs.h"
+#include "cli/warm_up.h"
 #include "core/build_id.h"
 #include "core/fsutil.h"
 #include "io/image_io.h"
@@ -381,17 +382,27 @@ static void companion_of(const struct input_companion *from, struct check_compan
 	to->source = from->source;
 }
 
-/* The UV scale the map's material gives it (an MTL's -s), into scale; 0 0 when none is known. */
-static void map_uv_scale(const struct input_set *set, const struct input_file *f, float scale[2])
+/*
+ * The UV scale the map's material gives it (an MTL's -s), into scale, 0 0
+ * when none is known; a negative scale (an asset's uv_flip, or -s with a
+ * minus) reads the map mirrored along that axis, into flip's bits.
+ */
+static void map_uv_scale(const struct input_set *set, const struct input_file *f, float scale[2],
+			 int *flip)
 {
 	const struct asset_map *m;
+	int k;
 
 	scale[0] = scale[1] = 0.0f;
+	*flip = 0;
 	if (f->asset < 0 || f->material < 0 || f->role == MAP_ROLE_NONE || (int)f->role >= ASSET_NMAPS)
 		return;
 	m = &set->assets[f->asset].asset.materials[f->material].maps[f->role];
-	scale[0] = m->scale[0];
-	scale[1] = m->scale[1];
+	for (k = 0; k < 2; k++) {
+		scale[k] = fabsf(m->scale[k]);
+		if (m->scale[k] < 0.0f)
+			*flip |= 1 << k;
+	}
 }
 
 /*
@@ -440,7 +451,7 @@ static int input_of(const struct check_ctx *c, int i, struct check_file *out, st
 	if (f->mesh >= 0 && set->assets[f->mesh].has_mesh)
 		in->mesh = &set->assets[f->mesh].mesh;
 	in->tri_selected = f->tri_selected;
-	map_uv_scale(set, f, in->uv_scale);
+	map_uv_scale(set, f, in->uv_scale, &in->uv_flip);
 	companion_of(&f->ao, &in->ao);
 	companion_of(&f->metallic, &in->metallic);
 	in->rig = c->args->cast && f->cast ? &c->rig : NULL;
@@ -838,19 +849,9 @@ int cmd_check(int argc, char **argv)
 		return status < 0 ? EXIT_OK : status;
 	}
 	c.args = &args;
-	/*
-	 * Nearly every check reads an image: OpenImageIO's libraries load on
-	 * the other core while the rules, git and the cache are read.  What
-	 * would wait for the loader's lock meanwhile comes first: the build id
-	 * (dl_iterate_phdr) and the threads (their TLS), started here and
-	 * kept by OpenMP for the parallel loops.
-	 */
+	/* nearly every check reads an image: OpenImageIO loads while the rules, git and the cache are read */
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
-	build_id();
-	i = 0;
-	#pragma omp parallel num_threads(threads) reduction(+ : i)
-	i++;	/* a region with a body: GCC drops an empty one */
-	image_io_preload();
+	cli_warm_up(threads);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
 	    collect_inputs(&c, &err) || resolve_jobs(&c, &err)) {
 		if (c.staged_loaded)

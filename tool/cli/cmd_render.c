@@ -19,11 +19,13 @@
 #include <unistd.h>
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/warm_up.h"
 #include "core/clock.h"
 #include "core/fsutil.h"
 #include "io/color.h"
 #include "io/image_io.h"
 #include "io/rig.h"
+#include "render/compare_write.h"
 #include "render/display.h"
 #include "render/render.h"
 #include "render/render_write.h"
@@ -45,18 +47,29 @@ struct render_args {
 	enum view_choice views;
 	int sweep;			/* 0: the rig's sun only */
 	double exposure;
+	int texture_size;		/* --texture-size N; 0 = each skin material's own */
+	int compare;			/* --compare: every skin approach (render/compare.h) */
+	int view_given;
 	int json, threads, aa, sun_samples, help_shown;
 };
 
 enum { O_OUTPUT = 'o', O_RIG = 256, O_MODEL, O_CAMERA, O_YAW, O_PITCH, O_FOV, O_SIZE, O_AA,
        O_SUN_SAMPLES, O_VIEW, O_SWEEP, O_EXPOSURE, O_DISPLAY, O_VIEW_TRANSFORM, O_EXR, O_AOV,
-       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS };
+       O_HTML, O_FORMAT, O_COLORCONFIG, O_THREADS, O_TEXTURE_SIZE, O_COMPARE };
 
 static const struct cli_option render_options[] = {
 	{ "output", 'o', "FILE", O_OUTPUT, "the display image to write, .png (required)" },
 	{ "rig", 0, "FILE", O_RIG, "light rig (default presets/rigs/sun_shadow.rig)" },
 	{ "model", 0, "NAME", O_MODEL, "shade every material with this model: lambert, wrap,\n"
-	  "blinn_phong, hair, cloth, sheen (default: each material's own)" },
+	  "blinn_phong, hair, cloth, sheen, or a skin model: skin.lambert, skin.sog,\n"
+	  "skin.12tap_separate, skin.12tap_combined, skin.bent_normals, skin.blended_normals,\n"
+	  "skin.reference (default: each material's own)" },
+	{ "compare", 0, NULL, O_COMPARE, "every skin approach on the skin materials (skin.lambert, sog,\n"
+	  "12tap_separate, 12tap_combined, bent_normals, blended_normals,\n"
+	  "reference): a sheet with each one's difference from skin.reference,\n"
+	  "a table (or --format json) of their times and errors" },
+	{ "texture-size", 0, "N", O_TEXTURE_SIZE, "the skin models' texture-space passes over N x N texels\n"
+	  "(default: each material's resolution, else its diffuse map's size)" },
 	{ "camera", 0, "NAME", O_CAMERA, "front (default), three-quarter, side or back" },
 	{ "yaw", 0, "DEG", O_YAW, "camera turned about +Y from the front (+Z) towards +X" },
 	{ "pitch", 0, "DEG", O_PITCH, "camera raised, looking down, in (-90, 90)" },
@@ -125,8 +138,8 @@ static int on_render_option(void *ctx, int id, const char *value)
 	case O_COLORCONFIG: a->colorconfig = value; break;
 	case O_MODEL:
 		if (shading_model_parse(value, &a->model))
-			return cli_usage_error("render", "--model takes lambert, wrap, blinn_phong, hair, cloth "
-					       "or sheen, not '%s'", value);
+			return cli_usage_error("render", "--model takes one of %s, not '%s'", SHADING_MODEL_NAMES,
+					       value);
 		a->model_given = 1;
 		break;
 	case O_CAMERA:
@@ -169,6 +182,7 @@ static int on_render_option(void *ctx, int id, const char *value)
 		if ((k = cli_pick_name(value, views, 3)) < 0)
 			return cli_usage_error("render", "--view takes sun, shadow or both, not '%s'", value);
 		a->views = (enum view_choice)k;
+		a->view_given = 1;
 		break;
 	case O_SWEEP:
 		if (cli_parse_int(value, 2, RENDER_MAX_SUNS, &v))
@@ -185,6 +199,15 @@ static int on_render_option(void *ctx, int id, const char *value)
 		if ((k = cli_pick_name(value, formats, 2)) < 0)
 			return cli_usage_error("render", "--format takes text or json, not '%s'", value);
 		a->json = k == 1;
+		break;
+	case O_COMPARE:
+		a->compare = 1;
+		break;
+	case O_TEXTURE_SIZE:
+		if (cli_parse_int(value, SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, &v))
+			return cli_usage_error("render", "--texture-size takes %d..%d texels, not '%s'",
+					       SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, value);
+		a->texture_size = (int)v;
 		break;
 	case O_THREADS:
 		if (cli_parse_int(value, 0, 1024, &v))
@@ -229,6 +252,11 @@ static int parse_args(int argc, char **argv, struct render_args *a)
 		return cli_usage_error("render", "--aov '%s': the AOV layers are an .exr", a->aov_path);
 	if (a->html_path && !a->sweep)
 		return cli_usage_error("render", "--html writes the sweep's page: give --sweep N too");
+	if (a->compare && a->model_given)
+		return cli_usage_error("render", "--compare renders every skin model: leave out --model");
+	if (a->compare && (a->exr_path || a->aov_path || a->view_given))
+		return cli_usage_error("render", "--compare shows the sun view of every approach: leave out %s",
+				       a->exr_path ? "--exr" : a->aov_path ? "--aov" : "--view");
 	if (a->html_path && !has_extension(a->html_path, ".html"))
 		return cli_usage_error("render", "--html '%s': the sweep page is an .html", a->html_path);
 	outs[0] = a->out_path;
@@ -252,6 +280,9 @@ struct render_run {
 	struct camera cam;
 	struct vec3 *suns;
 	struct render_result res;
+	struct skin_light skin;			/* the skin materials' texture-space light */
+	int skin_ready;
+	struct compare_result cmp;		/* --compare */
 	struct display disp;
 	struct image sheet;
 	struct render_frame frames[RENDER_MAX_SUNS + 1];	/* what the sheet and the page show */
@@ -274,6 +305,9 @@ static void run_release(struct render_run *r)
 		unlink(r->html_tmp);
 	image_release(&r->sheet);
 	render_result_release(&r->res);
+	if (r->skin_ready)
+		skin_light_release(&r->skin);
+	compare_result_release(&r->cmp);
 	free(r->suns);
 	if (r->scene_loaded)
 		render_scene_release(&r->scene);
@@ -312,8 +346,10 @@ static int load(struct render_run *r, struct error *err)
 		return -1;
 	memset(&so, 0, sizeof(so));
 	so.materials.colors = r->colors;
-	so.materials.model_override = r->a.model_given;
-	so.materials.model = r->a.model;
+	so.materials.model_override = r->a.model_given || r->a.compare;
+	so.materials.override_skin_only = r->a.compare;
+	/* --compare loads with a texture-space model, then switches (they all read the same maps) */
+	so.materials.model = r->a.compare ? MODEL_SKIN_REFERENCE : r->a.model;
 	so.threads = r->a.threads;
 	if (render_scene_load(&r->scene, r->a.input, &so, err))
 		return -1;
@@ -358,14 +394,43 @@ static int check_outputs_not_inputs(const struct render_run *r, struct error *er
 static void warn_scene(const struct render_run *r)
 {
 	const struct render_scene *s = &r->scene;
-	int i, any_ao = 0;
+	int i, any_ao = 0, any_space = 0;
 
 	for (i = 0; i < s->materials.nwarnings; i++)
 		cli_warning("%s", s->materials.warnings[i]);
-	for (i = 0; i <= s->materials.nmaterials; i++)
+	for (i = 0; i <= s->materials.nmaterials; i++) {
 		any_ao |= s->materials.materials[i].tex[MAP_AO] != NULL;
+		any_space |= shading_texture_space(s->materials.materials[i].shading.model);
+	}
 	if (!any_ao)
 		cli_warning("'%s': no AO map, so the ambient term uses AO = 1", r->a.input);
+	if (any_space && !s->units_given)
+		cli_warning("'%s': no [asset] units_per_mm, so the skin models take the mesh to be in metres "
+			    "(units_per_mm = %g); their scattering is in mm", r->a.input, RENDER_UNITS_PER_MM);
+}
+
+/* The skin materials' texture-space light for the render's suns, when any material needs it. */
+static int light_skin(struct render_run *r, const struct render_options *opt, int with_ambient,
+		      int all_skin, struct error *err)
+{
+	struct skin_light_options so;
+	int i;
+
+	memset(&so, 0, sizeof(so));
+	so.resolution = r->a.texture_size;
+	so.all_skin = all_skin;
+	so.sun_samples = opt->sun_samples;
+	so.sun_angular_diameter_deg = opt->sun_angular_diameter_deg;
+	so.threads = opt->threads;
+	if (skin_light_init(&r->skin, &r->scene, &so, err))
+		return -1;
+	r->skin_ready = 1;
+	for (i = 0; i < r->skin.nwarnings; i++)
+		cli_warning("%s", r->skin.warnings[i]);
+	if (!r->skin.nmats)
+		return 0;
+	return skin_light_irradiance(&r->skin, &r->scene, opt->suns, opt->nsuns, opt->sun_irradiance,
+				     opt->ambient_irradiance, with_ambient, &so, err);
 }
 
 static int render(struct render_run *r, struct error *err)
@@ -406,6 +471,27 @@ static int render(struct render_run *r, struct error *err)
 		opt.ambient_irradiance[k] = (float)e[k];
 	opt.sun_angular_diameter_deg = r->rig.sun_angular_diameter_deg;
 	opt.want_aovs = r->a.aov_path != NULL;
+	if (r->a.compare) {
+		struct compare_options co;
+
+		memset(&co, 0, sizeof(co));
+		co.render = opt;
+		co.skin.resolution = r->a.texture_size;
+		if (compare_run(&r->scene, &r->cam, &co, &r->cmp, err))
+			return -1;
+		for (k = 0; k < r->cmp.nwarnings; k++)
+			cli_warning("%s", r->cmp.warnings[k]);
+		return 0;
+	}
+	/*
+	 * The skin lightmaps of the ambient alone make the shadow view's
+	 * diffused ambient; without that view (or the AOVs), the shadow frame
+	 * takes the unblurred ambient term and one pass per sun is saved.
+	 */
+	if (light_skin(r, &opt, (r->a.views != VIEW_SUN && !r->a.sweep) || opt.want_aovs, 0, err) ||
+	    skin_light_pass(&r->skin, &r->scene, opt.threads, err))
+		return -1;
+	opt.skin = r->skin.nmats ? &r->skin : NULL;
 	return render_frames(&r->scene, &r->cam, &opt, &r->res, err);
 }
 
@@ -417,7 +503,7 @@ static void models_in_view(const struct render_run *r, char *out, size_t size)
 	int i, j, m;
 
 	out[0] = '\0';
-	for (m = 0; m < MODEL_BUILTIN_COUNT; m++)
+	for (m = 0; m < MODEL_COUNT; m++)
 		for (i = 0; i <= ms->nmaterials; i++) {
 			if (ms->materials[i].shading.model != (enum shading_model)m ||
 			    !r->res.stats.material_samples[i])
@@ -490,6 +576,40 @@ static int compose_sheet(struct render_run *r, struct error *err)
 	return 0;
 }
 
+/* Where the skin models' mm came from, for the compare's caption and table. */
+static void units_text(const struct render_run *r, char *out, size_t size)
+{
+	snprintf(out, size, "units_per_mm %g (%s)", r->scene.units_per_mm,
+		 r->scene.units_given ? "the asset's" : "the default: no [asset] units_per_mm");
+}
+
+/* --compare's sheet: the approaches and their heat maps (compare_write.h). */
+static int compose_compare_sheet(struct render_run *r, struct error *err)
+{
+	struct render_picture pic;
+	char shown[160], units[160], caption[800];
+	double t0 = clock_wall_seconds();
+	int k;
+
+	render_title(r->title, sizeof(r->title), r->a.input, r->rig.path, "compare");
+	display_describe(&r->disp, shown, sizeof(shown));
+	units_text(r, units, sizeof(units));
+	snprintf(caption, sizeof(caption), "texture space %dx%d, %s; errors in linear RGB over covered pixels; %s",
+		 r->cmp.texture_width, r->cmp.texture_height, units, shown);
+	memset(&pic, 0, sizeof(pic));
+	pic.display = &r->disp;
+	pic.title = r->title;
+	pic.caption = caption;
+	pic.threads = r->cmp.threads;
+	if (compare_write_sheet(&r->cmp, &pic, &r->sheet, err))
+		return -1;
+	for (k = 0; r->a.sweep && k < r->a.sweep; k++)
+		snprintf(r->labels[k], sizeof(r->labels[k]), "azimuth %.0f\xc2\xb0",
+			 render_sun_azimuth_deg(r->suns[k]));
+	r->tonemap_ms = 1e3 * (clock_wall_seconds() - t0);
+	return 0;
+}
+
 static int write_outputs(struct render_run *r, struct error *err)
 {
 	const struct render_args *a = &r->a;
@@ -543,12 +663,18 @@ static int write_outputs(struct render_run *r, struct error *err)
 	}
 	if (a->html_path) {
 		struct render_picture pic;
+		const char *labels[RENDER_MAX_SUNS];
+		int k;
 
 		memset(&pic, 0, sizeof(pic));
 		pic.display = &r->disp;
 		pic.title = r->title;
-		pic.threads = r->res.stats.threads;
-		if (render_write_sweep_html_into(r->html_tmp, a->html_path, r->frames, r->nframes, &pic, err))
+		pic.threads = a->compare ? r->cmp.threads : r->res.stats.threads;
+		for (k = 0; k < a->sweep; k++)
+			labels[k] = r->labels[k];
+		if (a->compare ? compare_write_sweep_html_into(r->html_tmp, a->html_path, &r->cmp, a->sweep, labels,
+							       &pic, err)
+			       : render_write_sweep_html_into(r->html_tmp, a->html_path, r->frames, r->nframes, &pic, err))
 			return -1;
 	}
 	if (fs_commit(r->out_tmp, a->out_path, err))
@@ -655,12 +781,78 @@ static void print_summary(const struct render_run *r, double total_ms)
 	printf("  timings: load %.1f ms, primary %.1f ms, shading %.1f ms, shadow %.1f ms, "
 	       "tonemap %.1f ms (%d threads)\n", r->load_ms, st->primary_ms, st->shading_ms, st->shadow_ms,
 	       r->tonemap_ms, st->threads);
+	printf("  render passes' CPU time, all threads: primary %.1f ms, shading %.1f ms, shadow %.1f ms\n",
+	       st->primary_cpu_ms, st->shading_cpu_ms, st->shadow_cpu_ms);
 	printf("  rays: %zu primary, %zu shadow; %zu samples on the asset; %zu fallback normals\n",
 	       st->primary_rays, st->shadow_rays, st->covered_samples, st->fallback_normals);
+	if (r->skin_ready && r->skin.nmats)
+		printf("  skin texture space: set-up %.1f ms (texel G-buffers, stretch maps), lightmaps %.1f ms "
+		       "(%d per material, %zu rays), passes %.1f ms; units_per_mm %g (%s)\n", r->skin.setup_ms,
+		       r->skin.irradiance_ms, r->skin.nlights, r->skin.rays, r->skin.pass_ms, r->scene.units_per_mm,
+		       r->scene.units_given ? "the asset's" : "the default");
 	for (i = 0; i <= ms->nmaterials; i++)
 		if (i < ms->nmaterials || st->material_samples[i])
 			printf("  material '%s': %s, %.0f pixels\n", ms->materials[i].name,
 			       shading_model_name(ms->materials[i].shading.model), material_pixels(r, i));
+}
+
+/* --compare --format json: exactly the object. */
+static int print_compare_json(const struct render_run *r)
+{
+	cJSON *root = cJSON_CreateObject(), *ref, *list;
+	char *text;
+	int k, ok = root != NULL;
+
+	ok = ok && cJSON_AddNumberToObject(root, "threads", r->cmp.threads) &&
+	     (ref = cJSON_AddObjectToObject(root, "reference")) != NULL &&
+	     cJSON_AddNumberToObject(ref, "ms", r->cmp.approach[COMPARE_REFERENCE].total_ms) &&
+	     (list = cJSON_AddArrayToObject(root, "approaches")) != NULL;
+	for (k = 0; ok && k < COMPARE_APPROACHES; k++) {
+		const struct compare_approach *ap = &r->cmp.approach[k];
+		cJSON *o;
+
+		ok = (o = cJSON_CreateObject()) != NULL && cJSON_AddItemToArray(list, o) &&
+		     cJSON_AddStringToObject(o, "model", shading_model_name(ap->model)) &&
+		     cJSON_AddNumberToObject(o, "texture_ms", ap->texture_ms) &&
+		     cJSON_AddNumberToObject(o, "final_ms", ap->final_ms) &&
+		     cJSON_AddNumberToObject(o, "total_ms", ap->total_ms) &&
+		     cJSON_AddNumberToObject(o, "rmse_vs_reference", ap->rmse_vs_reference) &&
+		     cJSON_AddNumberToObject(o, "max_vs_reference", ap->max_vs_reference) &&
+		     cJSON_AddNumberToObject(o, "rmse_vs_sog", ap->rmse_vs_sog) &&
+		     cJSON_AddNumberToObject(o, "terminator_red_minus_blue", ap->terminator_red_minus_blue);
+	}
+	text = ok ? cJSON_Print(root) : NULL;
+	cJSON_Delete(root);
+	if (!text)
+		return -1;
+	printf("%s\n", text);
+	free(text);
+	return 0;
+}
+
+/* --compare's table on stdout (unless -q). */
+static void print_compare_table(const struct render_run *r)
+{
+	char units[160];
+	int k;
+
+	if (cli_verbosity < 1)
+		return;
+	units_text(r, units, sizeof(units));
+	printf("compare '%s' %dx%d (%dx%d samples per pixel), texture space %dx%d, %s, %d threads\n",
+	       r->a.input, r->cam.width, r->cam.height, r->a.aa, r->a.aa, r->cmp.texture_width,
+	       r->cmp.texture_height, units, r->cmp.threads);
+	printf("set-up once per asset (texel G-buffers, stretch maps): %.1f ms; the lightmaps, shared: %.1f ms\n",
+	       r->cmp.setup_ms, r->cmp.irradiance_ms);
+	printf("%-22s %10s %9s %9s %11s %10s %11s %14s\n", "model", "texture ms", "final ms", "total ms",
+	       "rmse vs ref", "max vs ref", "rmse vs sog", "terminator R-B");
+	for (k = 0; k < COMPARE_APPROACHES; k++) {
+		const struct compare_approach *ap = &r->cmp.approach[k];
+
+		printf("%-22s %10.1f %9.1f %9.1f %11.5f %10.4f %11.5f %14.4f\n", shading_model_name(ap->model),
+		       ap->texture_ms, ap->final_ms, ap->total_ms, ap->rmse_vs_reference, ap->max_vs_reference,
+		       ap->rmse_vs_sog, ap->terminator_red_minus_blue);
+	}
 }
 
 int cmd_render(int argc, char **argv)
@@ -674,6 +866,7 @@ int cmd_render(int argc, char **argv)
 	if (rc || r.a.help_shown)
 		return rc;
 	r.t_start = clock_wall_seconds();
+	cli_warm_up(r.a.threads);	/* OpenImageIO loads while the colour config, rig and mesh are read */
 	if (claim_outputs(&r, &err)) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
@@ -684,7 +877,7 @@ int cmd_render(int argc, char **argv)
 	}
 	r.load_ms = 1e3 * (clock_wall_seconds() - r.t_start);
 	warn_scene(&r);
-	if (render(&r, &err) || compose_sheet(&r, &err)) {
+	if (render(&r, &err) || (r.a.compare ? compose_compare_sheet(&r, &err) : compose_sheet(&r, &err))) {
 		status = cli_fail(&err, EXIT_INPUT);
 		goto cleanup;
 	}
@@ -692,8 +885,10 @@ int cmd_render(int argc, char **argv)
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
-	if (r.a.json) {
-		if (print_json(&r, 1e3 * (clock_wall_seconds() - r.t_start))) {
+	if (r.a.compare && !r.a.json) {
+		print_compare_table(&r);
+	} else if (r.a.json) {
+		if (r.a.compare ? print_compare_json(&r) : print_json(&r, 1e3 * (clock_wall_seconds() - r.t_start))) {
 			error_set(&err, ERR_NOMEM, "out of memory for the JSON report");
 			status = cli_fail(&err, 0);
 		}

@@ -7,7 +7,7 @@
 #include "io/ini_file.h"
 #include "render/skin_params.h"
 
-enum ptype { P_GAUSS, P_NUMBER, P_TRIPLE, P_PAD, P_BOOL, P_SPACING, P_LOBE };
+enum ptype { P_GAUSS, P_NUMBER, P_TRIPLE, P_PAD, P_BOOL, P_SPACING, P_LOBE, P_RES };
 
 struct pdesc {
 	const char *section, *key;
@@ -26,6 +26,7 @@ static const struct pdesc params[] = {
 	{ "profile", "gaussian4", P_GAUSS, 0, 0, 1e3, 3 },
 	{ "profile", "gaussian5", P_GAUSS, 0, 0, 1e3, 4 },
 	{ "profile", "gaussian6", P_GAUSS, 0, 0, 1e3, 5 },
+	{ "texture_space", "resolution", P_RES, OFF(resolution), SKIN_RESOLUTION_MIN, SKIN_RESOLUTION_MAX, 0 },
 	{ "texture_space", "albedo_mix", P_NUMBER, OFF(albedo_mix), 0, 1, 0 },
 	{ "texture_space", "pad_texels", P_PAD, OFF(pad_texels), 0, 65536, 0 },
 	{ "texture_space", "multiscale_stretch", P_BOOL, OFF(multiscale_stretch), 0, 1, 0 },
@@ -44,14 +45,19 @@ static const struct pdesc params[] = {
 
 const char *const skin_params_keys[] = {
 	"gaussian1", "gaussian2", "gaussian3", "gaussian4", "gaussian5", "gaussian6",
-	"albedo_mix", "pad_texels", "multiscale_stretch", "sigma_max_texels", "tap_spacing",
+	"resolution", "albedo_mix", "pad_texels", "multiscale_stretch", "sigma_max_texels", "tap_spacing",
 	"truncation_sigmas", "scale_mm", "bent", "blend", "lobe", "roughness", "brightness", "f0",
 	NULL
 };
 
 void skin_params_default(struct skin_params *p)
 {
-	static const double tint[3] = { 0.8, 0.3, 0.2 };
+	/*
+	 * Fitted on the Lee Perry-Smith head against skin.reference
+	 * (docs/skin.md, "Fitted defaults"): G and B by RMSE (least at 0),
+	 * R by the terminator's colour shift (the reference's at 1).
+	 */
+	static const double tint[3] = { 1.0, 0.0, 0.0 };
 
 	memset(p, 0, sizeof(*p));
 	memcpy(p->variance_mm2, skin_table14_variance_mm2, sizeof(p->variance_mm2));
@@ -151,6 +157,20 @@ static int set_one(struct skin_params *p, const struct pdesc *d, const char *val
 			pad = (int)v[0];
 		}
 		memcpy(field, &pad, sizeof(int));
+		return 0;
+	}
+	case P_RES: {
+		int res;
+		if (!strcmp(value, "diffuse")) {
+			res = 0;
+		} else {
+			if (ini_parse_numbers(value, v, 1) || !in_range(v, 1, d->lo, d->hi) || v[0] != floor(v[0]))
+				return error_set(err, ERR_FORMAT,
+						 "%s%s '%s' is not 'diffuse' or a whole number of texels in [%g, %g]",
+						 where, d->key, value, d->lo, d->hi);
+			res = (int)v[0];
+		}
+		memcpy(field, &res, sizeof(int));
 		return 0;
 	}
 	case P_BOOL: {
