@@ -51,10 +51,10 @@ static void warn_layout(struct skin_light *sl, const struct render_scene *s, con
 	const struct uv_raster_stats *st = &sp->gb.raster.stats;
 	const char *name = s->materials.materials[sp->material].name;
 
-	if (st->overlap_texels)
+	if (sp->overlap_texels)
 		add_warning(sl, "material '%.128s': its UVs overlap on %zu texels of its %dx%d texture space, "
 			    "where the skin passes mix the light of the overlapping surfaces", name,
-			    st->overlap_texels, sp->width, sp->height);
+			    sp->overlap_texels, sp->width, sp->height);
 	if (st->outside_tris)
 		add_warning(sl, "material '%.128s': %zu triangles have UVs outside [0, 1], outside its "
 			    "texture space: their skin light is read at its edge", name, st->outside_tris);

@@ -6,6 +6,7 @@
 #include "render/skin_albedo.h"
 #include "render/skin_blur.h"
 #include "render/skin_space.h"
+#include "scene/uv_overlap.h"
 
 /* Texels per irradiance chunk: one coherent stream of shadow rays each (a few rows of a 1024^2 space). */
 #define CHUNK 256
@@ -87,6 +88,7 @@ int skin_space_build(struct skin_space *sp, const struct render_scene *s, int ma
 	const struct render_material *rm = &s->materials.materials[material];
 	const struct mesh *m = &s->mesh;
 	struct uv_raster_options ro;
+	struct uv_overlap ov;
 	uint8_t *selected = NULL;
 	size_t n, i, k, t;
 	ptrdiff_t j;
@@ -115,8 +117,20 @@ int skin_space_build(struct skin_space *sp, const struct render_scene *s, int ma
 	ro.height = sp->height;
 	ro.supersample = 1;
 	ro.tri_selected = selected;
-	if (texel_gbuffer_build(&sp->gb, m, &ro, err) ||
-	    skin_stretch_build(&sp->st, &sp->gb, sp->mm_per_unit, p, threads, err)) {
+	/* overlaps from the raster's recorded interiors (scene/uv_overlap.h), the search bake ao and info use */
+	if (texel_gbuffer_build_recorded(&sp->gb, m, &ro, err) ||
+	    uv_overlap_from_raster(&sp->gb.raster, m, &ov, err)) {
+		free(selected);
+		skin_space_release(sp);
+		return -1;
+	}
+	for (i = 0; i < ov.npairs; i++)
+		sp->overlap_texels += ov.pairs[i].texels;
+	uv_overlap_release(&ov);
+	free(sp->gb.raster.interiors);	/* found: the passes need only the samples */
+	sp->gb.raster.interiors = NULL;
+	sp->gb.raster.ninteriors = 0;
+	if (skin_stretch_build(&sp->st, &sp->gb, sp->mm_per_unit, p, threads, err)) {
 		free(selected);
 		skin_space_release(sp);
 		return -1;

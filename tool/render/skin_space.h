@@ -63,6 +63,7 @@ struct skin_space {
 	struct skin_stretch st;
 	uint8_t *coverage;		/* w * h */
 	size_t ncovered;
+	size_t overlap_texels;		/* inside two selected triangles, counted once per pair of mesh materials */
 	uint32_t *index;		/* ncovered texel indices, in row-major order */
 	struct skin_texel *texels;	/* ncovered */
 };
