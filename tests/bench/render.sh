@@ -186,8 +186,9 @@ fi
 	echo "From the fastest run's \`--format json\`. The render passes run on both threads at"
 	echo "once; their figures are the loop's wall time shared out in proportion to each pass's"
 	echo "thread time. *other* is the command's wall clock minus its own total: the start-up"
-	echo "before \`main\` (the dynamic loader resolving OpenImageIO's, OpenColorIO's and"
-	echo "OpenMesh's ~260 shared libraries; \`lightable --version\` alone takes $start_ms ms) and exit."
+	echo "before \`main\` (\`lightable --version\` alone takes $start_ms ms) and exit. OpenImageIO's"
+	echo "~260 shared libraries load on the other core during *load* (io/image_io.h: its module,"
+	echo "preloaded while the colour config, rig and OBJ are read)."
 	echo
 	echo "| pass | ms |"
 	echo "|---|---:|"
