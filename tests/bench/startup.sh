@@ -33,7 +33,14 @@ sec_t0=$(date +%s)
 sec_load0=$(cut -d' ' -f1-3 /proc/loadavg)
 
 # the objects lightable is made of (--version reads no image: the module is never looked for)
-objs=$(find "$OBJ/obj/tool" -name '*.o' ! -path '*/cli/main.o' ! -name image_oiio.o | sort)	# image_oiio.o: the module's (pic/)
+# (only those whose source is in the tree: a build folder can hold objects of files since moved)
+objs=
+for o in $(find "$OBJ/obj/tool" -name '*.o' ! -path '*/cli/main.o' ! -name image_oiio.o | sort); do	# image_oiio.o: the module's (pic/)
+	src=$BENCH_ROOT/${o#"$OBJ/obj/"}
+	src=${src%.o}
+	[ -f "$src.c" ] || [ -f "$src.cpp" ] || continue
+	objs="$objs $o"
+done
 libs="-Wl,--no-as-needed $(pkg-config --libs OpenImageIO) -Wl,--as-needed $(pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread"
 link() { # NAME FLAGS...: W/NAME, linked with OpenImageIO at start
 	_n=$1
