@@ -29,19 +29,7 @@ if [ "$BENCH_QUICK" = 1 ]; then
 fi
 [ -f "$HEAD/obj/LeePerrySmith.obj" ] || bench_die "no '$HEAD' (set LIGHTABLE_TEST_DATA)"
 
-# units_per_mm 0.05: 171 mm ear to ear (tests/unit/test_skin_real.c)
-cat >"$W/head.asset" <<EOF
-[asset]
-mesh = $HEAD/obj/LeePerrySmith.obj
-units_per_mm = 0.05
-[material Material.002]
-role = face
-model = skin.sog
-uv_flip = v
-diffuse = $HEAD/original/Map-COL.jpg
-normal = $HEAD/original/Infinite-Level_02_Tangent_SmoothUV.jpg
-specular = $HEAD/original/Map-SPEC.jpg
-EOF
+sed "s|@HEAD@|$HEAD|g" "$BENCH_ROOT/tests/data/lee-perry-smith-skin.asset.in" >"$W/head.asset"
 sed "s|$HEAD|../shared/data/lee-perry-smith-head|" "$W/head.asset" >"$W/head_shown.asset"
 
 load0=$(cut -d' ' -f1-3 /proc/loadavg)

@@ -50,18 +50,7 @@ command -v oiiotool >/dev/null || bench_die "no oiiotool (openimageio-tools)"
 
 # asset FILE [KEY = VALUE]: the head with one model.* override
 asset() {
-	cat >"$1" <<EOF
-[asset]
-mesh = $HEAD/obj/LeePerrySmith.obj
-units_per_mm = 0.05
-[material Material.002]
-role = face
-model = skin.sog
-uv_flip = v
-diffuse = $HEAD/original/Map-COL.jpg
-normal = $HEAD/original/Infinite-Level_02_Tangent_SmoothUV.jpg
-specular = $HEAD/original/Map-SPEC.jpg
-EOF
+	sed "s|@HEAD@|$HEAD|g" "$BENCH_ROOT/tests/data/lee-perry-smith-skin.asset.in" >"$1"
 	[ -z "${2:-}" ] || echo "$2" >>"$1"
 }
 # frame NAME MODEL [OVERRIDE]: NAME.exr, the linear sun view
@@ -156,7 +145,7 @@ table() {
 	echo
 	echo "Load average $load0 before, $load1 after (the fit's values do not depend on it)."
 	echo
-	echo "Reproduce (the asset as in tests/bench/skin_fit.sh, with one \`model.KEY = VALUE\` line):"
+	echo "Reproduce (the asset tests/data/lee-perry-smith-skin.asset.in, with one \`model.KEY = VALUE\` line):"
 	echo
 	echo '```'
 	cat "$W/commands"

@@ -16,18 +16,7 @@ HEAD=$DATA/lee-perry-smith-head
 require_data "$HEAD/obj/LeePerrySmith.obj" "$HEAD/original/Map-COL.jpg" \
 	"$HEAD/original/Infinite-Level_02_Tangent_SmoothUV.jpg" "$HEAD/original/Map-SPEC.jpg"
 
-cat >head.asset <<EOF
-[asset]
-mesh = $HEAD/obj/LeePerrySmith.obj
-units_per_mm = 0.05
-[material Material.002]
-role = face
-model = skin.sog
-uv_flip = v
-diffuse = $HEAD/original/Map-COL.jpg
-normal = $HEAD/original/Infinite-Level_02_Tangent_SmoothUV.jpg
-specular = $HEAD/original/Map-SPEC.jpg
-EOF
+sed "s|@HEAD@|$HEAD|g" "$LIGHTABLE_ROOT/tests/data/lee-perry-smith-skin.asset.in" >head.asset
 "$LIGHTABLE" render head.asset --compare -o head.png --size 64x64 --aa 1 --texture-size 128 \
 	--format json >head.json 2>head.err
 check "head: compare exits 0" test $? = 0

@@ -714,13 +714,25 @@ static double material_pixels(const struct render_run *r, int i)
 	return (double)r->res.stats.material_samples[i] / (double)(r->a.aa * r->a.aa);
 }
 
+/* Prints root on stdout when ok (every field was added) and frees it; -1 when out of memory. */
+static int print_tree(cJSON *root, int ok)
+{
+	char *text = ok ? cJSON_Print(root) : NULL;
+
+	cJSON_Delete(root);
+	if (!text)
+		return -1;
+	printf("%s\n", text);
+	free(text);
+	return 0;
+}
+
 static int print_json(const struct render_run *r, double total_ms)
 {
 	const struct render_stats *st = &r->res.stats;
 	const struct material_set *ms = &r->scene.materials;
 	double sun_l = render_mean_luminance(&r->res.sun[0]), shadow_l = render_mean_luminance(&r->res.shadow);
 	cJSON *root = cJSON_CreateObject(), *views, *o, *mats, *t, *rays;
-	char *text;
 	int i, ok = root != NULL;
 
 	ok = ok && (views = cJSON_AddObjectToObject(root, "views")) != NULL &&
@@ -754,13 +766,7 @@ static int print_json(const struct render_run *r, double total_ms)
 	     cJSON_AddNumberToObject(rays, "shadow", (double)st->shadow_rays) &&
 	     cJSON_AddNumberToObject(root, "fallback_normals", (double)st->fallback_normals) &&
 	     cJSON_AddNumberToObject(root, "threads", st->threads);
-	text = ok ? cJSON_Print(root) : NULL;
-	cJSON_Delete(root);
-	if (!text)
-		return -1;
-	printf("%s\n", text);
-	free(text);
-	return 0;
+	return print_tree(root, ok);
 }
 
 static void print_summary(const struct render_run *r, double total_ms)
@@ -800,7 +806,6 @@ static void print_summary(const struct render_run *r, double total_ms)
 static int print_compare_json(const struct render_run *r)
 {
 	cJSON *root = cJSON_CreateObject(), *ref, *list;
-	char *text;
 	int k, ok = root != NULL;
 
 	ok = ok && cJSON_AddNumberToObject(root, "threads", r->cmp.threads) &&
@@ -821,13 +826,7 @@ static int print_compare_json(const struct render_run *r)
 		     cJSON_AddNumberToObject(o, "rmse_vs_sog", ap->rmse_vs_sog) &&
 		     cJSON_AddNumberToObject(o, "terminator_red_minus_blue", ap->terminator_red_minus_blue);
 	}
-	text = ok ? cJSON_Print(root) : NULL;
-	cJSON_Delete(root);
-	if (!text)
-		return -1;
-	printf("%s\n", text);
-	free(text);
-	return 0;
+	return print_tree(root, ok);
 }
 
 /* --compare's table on stdout (unless -q). */
