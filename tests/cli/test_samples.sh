@@ -118,4 +118,15 @@ lo=$(stat bust.exr 32x32+0+0 Min)
 hi=$(stat bust.exr 32x32+0+0 Max)
 check "bust: AO from $lo (< 0.6) to $hi (> 0.95)" \
 	awk -v lo="${lo:-nan}" -v hi="${hi:-nan}" 'BEGIN { exit !(lo != "nan" && lo < 0.6 && hi > 0.95) }'
+# An AO map lightable bakes from a mesh with the defaults belongs to that
+# mesh's UVs: check's layout check (whose quick bake uses the same reach)
+# must not say otherwise (make demo checks the bust's map so; at 512x512
+# and 64 rays, the demo's settings, the fit was once 0.12: "no reading fits").
+"$LIGHTABLE" bake ao a/bust.obj -o a/bust_ao.png --res 512 --samples 64 2>bust_ao.err
+printf '[asset]\nmesh = bust.obj\n[material skin]\nrole = skin\nao = bust_ao.png\n' >a/bust.asset
+"$LIGHTABLE" check --no-cache -v a/bust.asset >bust_check.txt 2>&1
+rc=$?
+check "bust: its own baked AO map passes check (exit $rc), layout fits as given" \
+	test "$rc" = 0 -a "$(grep -c 'layout fits as given' bust_check.txt)" = 1 -a "$(grep -c 'layout\.' bust_check.txt)" = 0
+
 finish

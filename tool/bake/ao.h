@@ -26,6 +26,18 @@
 enum ao_falloff { AO_FALLOFF_NONE = 0, AO_FALLOFF_LINEAR, AO_FALLOFF_SMOOTH };
 enum ao_backfaces { AO_BACKFACES_COUNT = 0, AO_BACKFACES_IGNORE };
 
+/*
+ * The default reach: 5% of the bounding-box diagonal with linear falloff.
+ * Of unlimited, 5, 10, 20 and 50% with each falloff, the closest to the
+ * professional bake we have (WaterBottle's ORM) with back faces counted,
+ * and within 0.01 of the best r with them ignored; as Substance's bakers
+ * default to (docs/bake.md).  `bake ao` uses it unless told otherwise, and
+ * check's layout check bakes with it so that a map baked with the defaults
+ * is compared with its like.
+ */
+#define AO_DEFAULT_DISTANCE_PERCENT 5.0
+#define AO_DEFAULT_FALLOFF AO_FALLOFF_LINEAR
+
 /* The fewest rays a texel traces before it may stop (adaptive sampling). */
 #define AO_MIN_RAYS 16
 

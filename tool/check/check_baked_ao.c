@@ -51,7 +51,8 @@ int check_read_companion(const struct map_state *s, const struct check_companion
 	return 0;
 }
 
-int check_quick_bake_at(struct map_state *s, int width, int height, float **plane, struct error *err)
+int check_quick_bake_at(struct map_state *s, int width, int height, int like_bake_ao, float **plane,
+			struct error *err)
 {
 	const struct rule_values *v = s->in->rules;
 	struct ao_options opt;
@@ -70,6 +71,10 @@ int check_quick_bake_at(struct map_state *s, int width, int height, float **plan
 	opt.seed = 1;
 	opt.threads = s->in->threads;
 	opt.tri_selected = s->in->tri_selected;
+	if (like_bake_ao) {
+		opt.distance = AO_DEFAULT_DISTANCE_PERCENT * 0.01 * mesh_diagonal(s->in->mesh);
+		opt.falloff = AO_DEFAULT_FALLOFF;
+	}
 	if (ao_bake(s->in->mesh, &opt, &res, &why)) {
 		/* the bake does not know the map: say which one it was for */
 		error_set(err, why.code ? why.code : ERR_INTERNAL, "'%s': the quick AO bake: %s", s->in->display,
@@ -97,7 +102,7 @@ int check_quick_bake(struct map_state *s, float **plane, struct error *err)
 
 	if (bh < 1)
 		bh = 1;
-	if (check_quick_bake_at(s, bw, bh, &small, err))
+	if (check_quick_bake_at(s, bw, bh, 0, &small, err))
 		return -1;
 	*plane = malloc((size_t)s->w * (size_t)s->h * sizeof(float));
 	if (!*plane) {

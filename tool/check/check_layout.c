@@ -321,7 +321,7 @@ int check_layout(struct map_state *s, struct error *err)
 	/* AO is smooth: a bake at half the top grid, resampled to each grid, costs a quarter */
 	bake_size = top / 2 > 16 ? top / 2 : top;
 	if (in->role == MAP_AO && rule_get(in->rules, P_LAYOUT_BAKE) > 0 &&
-	    check_quick_bake_at(s, bake_size, bake_size, &bake, err))
+	    check_quick_bake_at(s, bake_size, bake_size, 1, &bake, err))
 		goto cleanup;
 	for (i = 0; i < LAYOUT_GRIDS; i++) {
 		int g = top * grid_eighths[i] / 8;

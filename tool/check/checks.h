@@ -162,8 +162,14 @@ int check_read_companion(const struct map_state *s, const struct check_companion
 			 struct error *err);
 /* A quick bake of the mesh's AO (the rule's bake_size and bake_samples), at w x h. */
 int check_quick_bake(struct map_state *s, float **plane, struct error *err);
-/* The same bake at width x height, not resampled (AO 1 = open; gutters filled 4 texels). */
-int check_quick_bake_at(struct map_state *s, int width, int height, float **plane, struct error *err);
+/*
+ * The same bake at width x height, not resampled (AO 1 = open; gutters
+ * filled 4 texels).  like_bake_ao: with `bake ao`'s default reach
+ * (AO_DEFAULT_DISTANCE_PERCENT, linear falloff) instead of unlimited
+ * binary visibility, as the layout check compares an AO map with its like.
+ */
+int check_quick_bake_at(struct map_state *s, int width, int height, int like_bake_ao, float **plane,
+			struct error *err);
 
 int check_hygiene(struct map_state *s, struct error *err);
 int check_histogram(struct map_state *s, struct error *err);

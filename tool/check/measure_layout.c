@@ -606,15 +606,24 @@ static int compare_double(const void *a, const void *b)
 	return x < y ? -1 : x > y;
 }
 
-/* Median of the finite values among v[0..n), NAN when there are none. */
+/*
+ * Median of the finite terms, NAN when there are none.  The bake term,
+ * where there is one (AO maps), counts twice: it compares the map with
+ * what it should be, the mesh's own AO, while every baker fills an AO
+ * map's gutters by dilation, which erases the island borders the borders
+ * term looks for (a map lightable baked itself from this very mesh read
+ * borders -0.14, bake +0.51, seams +0.12).
+ */
 static double median_finite(const double *v, int n)
 {
-	double a[LAYOUT_NTERMS];
+	double a[LAYOUT_NTERMS + 1];
 	int i, m = 0;
 
-	for (i = 0; i < n && m < LAYOUT_NTERMS; i++)
+	for (i = 0; i < n; i++)
 		if (!isnan(v[i]))
 			a[m++] = v[i];
+	if (n > LAYOUT_BAKE && !isnan(v[LAYOUT_BAKE]))
+		a[m++] = v[LAYOUT_BAKE];
 	if (!m)
 		return NAN;
 	qsort(a, (size_t)m, sizeof(double), compare_double);

@@ -26,14 +26,6 @@
 #define BAKE_AO_DEFAULT_RES 1024
 #define BAKE_AO_DEFAULT_MARGIN 16
 #define BAKE_AO_DEFAULT_ERROR 0.0		/* off: every texel traces its whole budget */
-/*
- * 5% of the bounding-box diagonal with linear falloff: of unlimited, 5, 10,
- * 20 and 50% with each falloff, the closest to the professional bake we
- * have (WaterBottle's ORM) with back faces counted, and within 0.01 of the
- * best r with them ignored; as Substance's bakers default to (docs/bake.md).
- */
-#define BAKE_AO_DEFAULT_DISTANCE_PERCENT 5.0
-#define BAKE_AO_DEFAULT_FALLOFF AO_FALLOFF_LINEAR
 #define MAX_MATERIALS 64
 
 static const char bake_group_usage[] =
@@ -201,9 +193,9 @@ static int parse_args(int argc, char **argv, struct bake_args *a)
 	a->ao.width = a->ao.height = BAKE_AO_DEFAULT_RES;
 	a->ao.samples = BAKE_AO_DEFAULT_SAMPLES;
 	a->ao.target_error = BAKE_AO_DEFAULT_ERROR;
-	a->distance = BAKE_AO_DEFAULT_DISTANCE_PERCENT;
+	a->distance = AO_DEFAULT_DISTANCE_PERCENT;
 	a->distance_percent = 1;
-	a->ao.falloff = BAKE_AO_DEFAULT_FALLOFF;
+	a->ao.falloff = AO_DEFAULT_FALLOFF;
 	a->ao.supersample = 1;
 	a->ao.margin = BAKE_AO_DEFAULT_MARGIN;
 	rc = cli_parse_one(&bake_spec, argc, argv, on_bake_option, a, "mesh", &a->mesh_path,
