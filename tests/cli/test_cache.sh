@@ -175,6 +175,8 @@ check "--staged: the entries are in .git/lightable/cache" sh -c "[ \$(ls .git/li
 "$L" check --staged --format json >../s_cached.json 2>&1
 check "--staged: filled and read from the cache, the report is the --no-cache one" \
 	sh -c "cmp -s ../s_plain.json ../s_first.json && cmp -s ../s_plain.json ../s_cached.json"
+cmp -s ../s_plain.json ../s_first.json || diff ../s_plain.json ../s_first.json | head -n 20
+cmp -s ../s_plain.json ../s_cached.json || diff ../s_plain.json ../s_cached.json | head -n 20
 oiiotool --pattern constant:color=0.02,0.02,0.02 128x128 3 -d uint8 -o textures/map2_col.png
 git add textures/map2_col.png
 "$L" check --staged >../s_changed.txt 2>&1
