@@ -83,4 +83,18 @@ refuse() {
 	fi
 	rm -f "$REFUSE_NEW"
 }
+# golden_compare NAME: NAME.exr against $GOLDEN/NAME.exr (idiff: at most 0.5% of
+# pixels off by more than 0.001), or with LIGHTABLE_UPDATE_GOLDEN=1 copied there
+golden_compare() {
+	if [ "${LIGHTABLE_UPDATE_GOLDEN:-0}" = 1 ]; then
+		cp "$1.exr" "$GOLDEN/$1.exr" && ok "golden $1: rewritten"
+		return
+	fi
+	if idiff -q -fail 0.001 -failpercent 0.5 -warn 0.001 -warnpercent 0.5 \
+		"$1.exr" "$GOLDEN/$1.exr" >"$1.idiff" 2>&1; then
+		ok "golden $1"
+	else
+		fail "golden $1: $(tr '\n' ' ' <"$1.idiff" | head -c 300)"
+	fi
+}
 finish() { echo "$T_NAME: $T_PASS passed, $T_FAIL failed, $T_SKIP skipped"; [ "$T_FAIL" = 0 ]; }

@@ -27,16 +27,7 @@ golden() {
 	name=$1; shift
 	"$LIGHTABLE" render "$@" -o "$name.sheet.png" --exr "$name.exr" --size 48x48 --aa 2 --view sun -q \
 		2>"$name.err" || { fail "golden $name: render failed: $(head -c 300 "$name.err")"; return; }
-	if [ "${LIGHTABLE_UPDATE_GOLDEN:-0}" = 1 ]; then
-		cp "$name.exr" "$GOLDEN/$name.exr" && ok "golden $name: rewritten"
-		return
-	fi
-	if idiff -q -fail 0.001 -failpercent 0.5 -warn 0.001 -warnpercent 0.5 \
-		"$name.exr" "$GOLDEN/$name.exr" >"$name.idiff" 2>&1; then
-		ok "golden $name"
-	else
-		fail "golden $name: $(tr '\n' ' ' <"$name.idiff" | head -c 300)"
-	fi
+	golden_compare "$name"
 }
 golden sphere_lambert sphere.obj --model lambert
 golden sphere_wrap sphere.obj --model wrap

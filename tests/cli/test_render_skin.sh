@@ -40,16 +40,7 @@ golden() {
 	name=$1; shift
 	"$LIGHTABLE" render "$@" -o "$name.sheet.png" --exr "$name.exr" --size 48x48 --aa 2 --view sun \
 		--texture-size 64 -q 2>"$name.err" || { fail "golden $name: render failed: $(head -c 300 "$name.err")"; return; }
-	if [ "${LIGHTABLE_UPDATE_GOLDEN:-0}" = 1 ]; then
-		cp "$name.exr" "$GOLDEN/$name.exr" && ok "golden $name: rewritten"
-		return
-	fi
-	if idiff -q -fail 0.001 -failpercent 0.5 -warn 0.001 -warnpercent 0.5 \
-		"$name.exr" "$GOLDEN/$name.exr" >"$name.idiff" 2>&1; then
-		ok "golden $name"
-	else
-		fail "golden $name: $(tr '\n' ' ' <"$name.idiff" | head -c 300)"
-	fi
+	golden_compare "$name"
 }
 for m in lambert sog 12tap_separate 12tap_combined bent_normals blended_normals reference; do
 	golden "skin_$m" skin.asset --model "skin.$m"
