@@ -74,6 +74,8 @@ expect_error "rule file unknown key gives file:line" "typo.rules:3: unknown key 
 one_line "rule file unknown key gives file:line"
 expect_error "unknown --colorspace" "no-such-space" "" -- check --colorspace no-such-space odd_col.png
 one_line "unknown --colorspace"
+expect_error "a path that is not there (no image extension) is an error, not unchecked" "cannot open 'textures_typo'" "" -- check textures_typo
+one_line "a path that is not there"
 
 # ---- the real maps of ../shared/data (skipped without them) ------------------
 require_data "$COL" "$NRM" "$OBJ"

@@ -637,8 +637,14 @@ int inputs_add(struct input_set *set, const char *path, struct error *err)
 	case INPUT_ASSET:
 	case INPUT_MESH:
 		return add_asset(set, path, NULL, NULL, err);
-	case INPUT_IMAGE:
 	case INPUT_OTHER:
+		/* a name that is no file cannot be "unchecked for want of a role": it is not there */
+		if (!set->opt.source && !file_exists(path)) {
+			error_set(&why, ERR_NOTFOUND, "cannot open '%s': %s", path, strerror(ENOENT));
+			return add_error(set, path, &why, err);
+		}
+		break;
+	case INPUT_IMAGE:
 		break;
 	}
 	return add_image(set, path, err);
