@@ -26,7 +26,6 @@
 #define SCORE_SLACK 0.15	/* a smaller candidate this close to the best wins (see pick) */
 #define REPEAT_MIN_PAIRS 8	/* a column with fewer counted pairs says nothing */
 #define REPEAT_MIN_SHARE 0.9	/* of a line's pairs equal: it repeats the line before */
-#define REPEAT_MAX_DRIFT 2.0	/* texels the run starts may stray from a regular grid */
 /*
  * Tiles: phase coherence |sum Y(f0 + d) Y(f0 - d)| / sum |Y(f0 + d)| |Y(f0 - d)|
  * over d = -1, 0, 1 bins and the tile's lines; lines of random phase give
@@ -215,51 +214,131 @@ static void pick(const long long *inv, const long long *pairs, int n, struct res
 /* -- pixel replication: repeated columns -------------------------------- */
 
 /*
- * same[i] of pairs[i] counted texel pairs (i, i - 1) along the axis are
- * equal; a line repeats its neighbour when nearly all of them are (JPEG
- * blocks of flat colour and smooth 8-bit ramps repeat texels too, but not
- * along whole lines).  The lines with too few pairs say nothing and are
- * left out.  Replication by k = n / m starts a new run of repeats at
- * ceil(j k - 1/2) (texel centres aligned) for source texel j: the starts
- * stay within a texel or two of j k + phase over the whole axis, where
- * runs of chance repeats drift away from any such grid.
+ * Line i along the axis (i >= 1) says something when at least
+ * REPEAT_MIN_PAIRS of its texel pairs (i, i - 1) were counted, and repeats
+ * its neighbour when nearly all of them are equal (JPEG blocks of flat
+ * colour and smooth 8-bit ramps repeat texels too, but not along whole
+ * lines; flat paint does, which is why the pattern is fitted below rather
+ * than the repeats counted).
  */
+static int line_known(const unsigned *pairs, int i)
+{
+	return pairs[i] >= REPEAT_MIN_PAIRS;
+}
+
+static int line_repeats(const unsigned *same, const unsigned *pairs, int i)
+{
+	return line_known(pairs, i) && same[i] >= REPEAT_MIN_SHARE * pairs[i];
+}
+
+/*
+ * Replication of m source texels to n, at any rational factor n / m: line
+ * i shows source texel floor((i m + p) / n) for some phase p in 0 .. n - 1
+ * (p = m / 2 with texel centres aligned, as OpenImageIO's resample and
+ * every common resizer do; other crops of the map shift it), so it repeats
+ * line i - 1 exactly when (i m + p) mod n >= m.  For one m the lines fall
+ * into n classes r = i m mod n; line i repeats under phase p when (r + p)
+ * mod n lies in [m, n), a circular window over the classes, so the counts
+ * of repeats and of known lines inside the window for every phase come
+ * from prefix sums: O(n) per m.  The pattern fits when at least
+ * REPEAT_FIT of the lines it predicts as repeats are repeats and at most
+ * REPEAT_STRAY of the others are (flat paint repeating by chance); of the
+ * fits the one with most repeats wins (a pattern whose repeats are a
+ * subset of the true one's also fits the first test, but leaves the true
+ * one's other repeats among its 'others').  Only m that can pass both
+ * tests given the total of repeats are tried; an original has next to no
+ * repeated lines and costs nothing.
+ */
+#define REPEAT_FIT 0.95		/* of the predicted repeats seen: 8-bit replication is exact */
+#define REPEAT_STRAY 0.25	/* of the lines predicted new that repeat by chance */
+#define REPEAT_MIN_LINES 16	/* predicted repeats seen: fewer say nothing */
+
 static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, struct resampling_axis *a)
 {
-	int known = 1, runs = 1, i, j = 0;
-	double k, lo = 0.0, hi = 0.0;
+	int lo = n / MIN_FACTOR_DIV, hi = n - n / MAX_DIV, known = 0, total = 0, i, m, best_m = -1;
+	long long *cls;
+	double tn;
 
-	for (i = 1; i < n; i++)
-		if (pairs[i] >= REPEAT_MIN_PAIRS) {
-			known++;
-			runs += same[i] < REPEAT_MIN_SHARE * pairs[i];
-		}
-	if (known < n / 2 || runs < 16 || runs * MIN_FACTOR_DIV < known || runs >= known - known / 16)
-		return;
-	k = (double)known / runs;
-	/* the first line starts run 0; lines left out shift nothing */
-	for (i = 1, known = 1; i < n; i++) {
-		double off;
-
-		if (pairs[i] < REPEAT_MIN_PAIRS)
-			continue;
-		known++;
-		if (!(same[i] < REPEAT_MIN_SHARE * pairs[i]))
-			continue;
-		off = (known - 1) - ++j * k;
-		lo = off < lo ? off : lo;
-		hi = off > hi ? off : hi;
+	for (i = 1; i < n; i++) {
+		known += line_known(pairs, i);
+		total += line_repeats(same, pairs, i);
 	}
-	if (hi - lo > REPEAT_MAX_DRIFT)
+	if (known < n / 4 || total < REPEAT_MIN_LINES)
+		return;
+	/*
+	 * Fitting m needs about n - m <= tn / REPEAT_FIT and m - m
+	 * REPEAT_STRAY <= n - tn, tn the repeats scaled to all n lines (the
+	 * unknown ones fall anywhere in the pattern); the range allows twice
+	 * that, so only the cost depends on it.
+	 */
+	tn = (double)total * n / known;
+	if (lo < (int)floor(n - 2.0 * tn / REPEAT_FIT))
+		lo = (int)floor(n - 2.0 * tn / REPEAT_FIT);
+	if (hi > (int)ceil((n - 0.5 * tn) / (1.0 - REPEAT_STRAY)))
+		hi = (int)ceil((n - 0.5 * tn) / (1.0 - REPEAT_STRAY));
+	if (lo < 16)
+		lo = 16;
+	if (lo > hi)
+		return;
+	cls = malloc(2 * ((size_t)n + 1) * sizeof(long long));
+	if (!cls)
+		return;		/* the DCT part still looks */
+	for (m = lo; m <= hi; m++) {
+		long long *rep = cls, *kn = cls + n + 1, best_in = -1, best_kin = 0;
+		int p, r, w = n - m;
+
+		memset(cls, 0, 2 * ((size_t)n + 1) * sizeof(long long));
+		for (i = 1, r = m % n; i < n; i++, r = (r + m) % n) {
+			rep[r + 1] += line_repeats(same, pairs, i);
+			kn[r + 1] += line_known(pairs, i);
+		}
+		for (r = 0; r < n; r++) {
+			rep[r + 1] += rep[r];
+			kn[r + 1] += kn[r];
+		}
+		/* phase p: classes r with (r + p) mod n in [m, n): r in [m - p, n - p) mod n */
+		for (p = 0; p < n; p++) {
+			int s = ((m - p) % n + n) % n, e = s + w;
+			long long in, kin;
+
+			if (e <= n) {
+				in = rep[e] - rep[s];
+				kin = kn[e] - kn[s];
+			} else {
+				in = rep[n] - rep[s] + rep[e - n];
+				kin = kn[n] - kn[s] + kn[e - n];
+			}
+			if (in > best_in) {
+				best_in = in;
+				best_kin = kin;
+			}
+		}
+		if (best_kin >= REPEAT_MIN_LINES && best_in >= REPEAT_FIT * best_kin &&
+		    total - best_in <= REPEAT_STRAY * (known - best_kin)) {
+			best_m = m;
+			break;	/* m rises: the first fit has the most repeats */
+		}
+	}
+	free(cls);
+	if (best_m < 0)
 		return;
 	a->detected = 1;
 	a->nearest = 1;
-	a->resolution = (double)runs / known;
-	a->source = (int)lround(a->resolution * n);
+	a->source = best_m;
+	a->resolution = (double)best_m / n;
 	a->score = 1.0;
 }
 
-/* Counts equal neighbours along u (per column) and v (per row) over the masked texels. */
+/*
+ * Counts equal neighbours along u (per column) and v (per row) over the
+ * masked texels, in 2x2 blocks (the texel, its left, upper and upper-left
+ * neighbours): a pair along u counts only where the block varies along v,
+ * a pair along v only where it varies along u.  Replication copies whole
+ * lines, variation across them included, so its pairs still count and are
+ * equal; flat paint has equal pairs too, but no variation either way, so
+ * it says nothing (a WaterBottle crop repeats 137 of its 255 rows by
+ * chance when flat texels count, 21 with replication of none).
+ */
 static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct resampling_result *out,
 			 struct error *err)
 {
@@ -279,22 +358,26 @@ static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct 
 		float *b0 = bufs + (size_t)tt * 2 * (size_t)w, *b1 = b0 + w;
 
 		plane_thread_band(h, 1, tt, omp_get_num_threads(), &y0, &y1);
-		for (yy = y0; yy < y1; yy++) {
-			const float *r = plane_src_row(p, yy, b0), *ru = yy > 0 ? plane_src_row(p, yy - 1, b1) : NULL;
+		for (yy = y0 > 0 ? y0 : 1; yy < y1; yy++) {
+			const float *r = plane_src_row(p, yy, b0), *ru = plane_src_row(p, yy - 1, b1);
 			const uint8_t *m = mask ? mask + (size_t)yy * (size_t)w : NULL;
-			const uint8_t *mu = mask && yy > 0 ? m - w : NULL;
+			const uint8_t *mu = mask ? m - w : NULL;
 			unsigned vs = 0, vp = 0;
 
-			for (xx = 1; xx < w; xx++)
-				if (!m || (m[xx] && m[xx - 1])) {
+			for (xx = 1; xx < w; xx++) {
+				float a = r[xx - 1], b = r[xx], c = ru[xx - 1], d = ru[xx];
+
+				if (m && !(m[xx] && m[xx - 1] && mu[xx] && mu[xx - 1]))
+					continue;
+				if (a != c || b != d) {
 					pairs[xx]++;
-					same[xx] += r[xx] == r[xx - 1];
+					same[xx] += a == b;
 				}
-			for (xx = 0; ru && xx < w; xx++)
-				if (!m || (m[xx] && mu[xx])) {
+				if (a != b || c != d) {
 					vp++;
-					vs += r[xx] == ru[xx];
+					vs += b == d;
 				}
+			}
 			sv[2 * (size_t)yy] = vs;
 			sv[2 * (size_t)yy + 1] = vp;
 		}
