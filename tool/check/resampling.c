@@ -180,10 +180,15 @@ cleanup:
 }
 
 /*
- * The source size from the shares of inversions: the best candidate when
- * it reaches MIN_SCORE, or a smaller local maximum within SCORE_SLACK of
- * it (an enlargement by k also flips signs about 3m when 3m < n, and
- * pixel replication about every odd multiple of m, as strongly as about m).
+ * The source sizes the shares of inversions allow, smallest first: the
+ * smaller local maxima within SCORE_SLACK of the best (an enlargement by k
+ * also flips signs about 3m when 3m < n, and pixel replication about every
+ * odd multiple of m, as strongly as about m), then the best, when it
+ * reaches MIN_SCORE.  The axis takes the first; the caller may move on to
+ * the next when one does not show locally (resampling_take): a decal's
+ * edges on flat paint flip signs about some indices over the whole map
+ * too, above or below the true source (the WaterBottle's about 52 of 256
+ * in u, under an enlargement's 85).
  */
 static void pick(const long long *inv, const long long *pairs, int n, struct resampling_axis *a)
 {
@@ -197,18 +202,32 @@ static void pick(const long long *inv, const long long *pairs, int n, struct res
 			best = c;
 	if (best < 0 || SHARE(best) < MIN_SCORE)
 		return;
-	for (c = lo; c <= best; c++) {
+	a->ncand = 0;
+	for (c = lo; c <= best && a->ncand < RESAMPLING_MAX_CANDIDATES; c++) {
 		s[0] = SHARE(c - 1);
 		s[1] = SHARE(c);
 		s[2] = SHARE(c + 1);
-		if (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK && s[1] >= s[0] && s[1] >= s[2])
-			break;
+		if (c == best || (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK &&
+				  s[1] >= s[0] && s[1] >= s[2])) {
+			a->cand[a->ncand] = c;
+			a->cand_score[a->ncand++] = s[1];
+		}
 	}
-	a->detected = 1;
-	a->source = c;
-	a->resolution = (double)c / n;
-	a->score = SHARE(c);
+	if (a->cand[a->ncand - 1] != best) {
+		/* more smaller maxima than room: the best stays the last resort */
+		a->cand[a->ncand - 1] = best;
+		a->cand_score[a->ncand - 1] = SHARE(best);
+	}
+	resampling_take(a, 0, n);
 #undef SHARE
+}
+
+void resampling_take(struct resampling_axis *a, int i, int n)
+{
+	a->detected = 1;
+	a->source = a->cand[i];
+	a->resolution = (double)a->cand[i] / n;
+	a->score = a->cand_score[i];
 }
 
 /* -- pixel replication: repeated columns -------------------------------- */

@@ -31,12 +31,18 @@
 #include "check/plane_src.h"
 #include "core/error.h"
 
+#define RESAMPLING_MAX_CANDIDATES 4
+
 struct resampling_axis {
 	int detected;		/* 1: enlarged along this axis */
 	int nearest;		/* found by repeats (pixel replication) */
 	int source;		/* the size it was enlarged from, in texels */
 	double resolution;	/* source / size (1 when not detected) */
 	double score;		/* the share of sign inversions (2p - 1) at the source index */
+	/* interpolation: the sources the DCT allows, smallest first; source is one of them */
+	int ncand;
+	int cand[RESAMPLING_MAX_CANDIDATES];
+	double cand_score[RESAMPLING_MAX_CANDIDATES];
 };
 
 struct resampling_result {
@@ -59,6 +65,9 @@ void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
  */
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
 		      const uint8_t *mask, struct resampling_result *out, struct error *err);
+
+/* Makes candidate i the axis's source (n: the axis's size in texels). */
+void resampling_take(struct resampling_axis *a, int i, int n);
 
 /*
  * Where the map shows the signature it was found with, tile by tile (tile
