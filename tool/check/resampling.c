@@ -262,9 +262,14 @@ static int line_repeats(const unsigned *same, const unsigned *pairs, int i)
  * from prefix sums: O(n) per m.  The pattern fits when at least
  * REPEAT_FIT of the lines it predicts as repeats are repeats and at most
  * REPEAT_STRAY of the others are (flat paint repeating by chance); of the
- * fits the one with most repeats wins (a pattern whose repeats are a
- * subset of the true one's also fits the first test, but leaves the true
- * one's other repeats among its 'others').  Only m that can pass both
+ * fits the one with fewest lines wrong (predicted repeats that do not
+ * repeat, plus repeats it does not predict) wins: with lines unknown
+ * (flat) the patterns of m - 1 and m + 1 can slide along the known ones
+ * and fit too, mostly not without a line wrong; and a pattern whose
+ * repeats are a subset of the true one's leaves the true one's others
+ * wrong.  On a tie (a known stretch too short to tell m from m + 1) the
+ * phase nearest p = m / 2 wins, texel centres aligned, then the smallest
+ * m (the most repeats).  Only m that can pass both
  * tests given the total of repeats are tried; an original has next to no
  * repeated lines and costs nothing.
  */
@@ -275,7 +280,8 @@ static int line_repeats(const unsigned *same, const unsigned *pairs, int i)
 static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, struct resampling_axis *a)
 {
 	int lo = n / MIN_FACTOR_DIV, hi = n - n / MAX_DIV, known = 0, total = 0, i, m, best_m = -1;
-	long long *cls;
+	long long *cls, best_wrong = 0;
+	int best_mdist = 0;
 	double tn;
 
 	for (i = 1; i < n; i++) {
@@ -304,7 +310,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 		return;		/* the DCT part still looks */
 	for (m = lo; m <= hi; m++) {
 		long long *rep = cls, *kn = cls + n + 1, best_in = -1, best_kin = 0;
-		int p, r, w = n - m;
+		int p, r, w = n - m, dist, best_dist = n;
 
 		memset(cls, 0, 2 * ((size_t)n + 1) * sizeof(long long));
 		for (i = 1, r = m % n; i < n; i++, r = (r + m) % n) {
@@ -327,15 +333,25 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 				in = rep[n] - rep[s] + rep[e - n];
 				kin = kn[n] - kn[s] + kn[e - n];
 			}
-			if (in > best_in) {
+			dist = abs(p - m / 2);
+			dist = dist < n - dist ? dist : n - dist;
+			if (in > best_in || (in == best_in && dist < best_dist)) {
 				best_in = in;
 				best_kin = kin;
+				best_dist = dist;
 			}
 		}
 		if (best_kin >= REPEAT_MIN_LINES && best_in >= REPEAT_FIT * best_kin &&
 		    total - best_in <= REPEAT_STRAY * (known - best_kin)) {
-			best_m = m;
-			break;	/* m rises: the first fit has the most repeats */
+			long long wrong = (best_kin - best_in) + (total - best_in);
+
+			/* m rises: on a tie the first fit, with the most repeats, stays */
+			if (best_m < 0 || wrong < best_wrong ||
+			    (wrong == best_wrong && best_dist < best_mdist)) {
+				best_m = m;
+				best_wrong = wrong;
+				best_mdist = best_dist;
+			}
 		}
 	}
 	free(cls);

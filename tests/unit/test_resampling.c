@@ -1,0 +1,88 @@
+/*
+ * test_resampling.c - the enlargement detector (tool/check/resampling.h)
+ * on synthetic maps whose source size is known exactly: pixel replication
+ * at non-integer factors beside flat paint, and decals of flat colour
+ * enlarged by interpolation, where the DCT finds a false source besides
+ * the true one.  The real maps' confusion table: test_resolution_real.c.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "check/measure.h"
+#include "core/resample.h"
+#include "core/sampling.h"
+#include "test.h"
+
+/* Uniform [0, 1) from a counter: the same map on every run. */
+static double unit_hash(uint32_t seed, uint32_t i)
+{
+	return (hash_combine(seed, i) >> 8) * (1.0 / 16777216.0);
+}
+
+/*
+ * An m x m source: 8-bit white noise in rows [flat, m), one flat level
+ * above (paint that fills whole rows: every texel pair there repeats, as
+ * 118 of a WaterBottle crop's 256 rows do); then replicated to n x n with
+ * texel centres aligned (source texel floor((i + 0.5) m / n), as
+ * OpenImageIO's resample does).
+ */
+static float *replicated(int m, int n, int flat, uint32_t seed)
+{
+	float *src = malloc((size_t)m * m * sizeof(float)), *out = malloc((size_t)n * n * sizeof(float));
+	int x, y;
+
+	for (y = 0; y < m; y++)
+		for (x = 0; x < m; x++)
+			src[(size_t)y * m + x] = y < flat ? 0.5f :
+				floorf((float)unit_hash(seed, (uint32_t)(y * m + x)) * 255.0f) / 255.0f;
+	for (y = 0; y < n; y++)
+		for (x = 0; x < n; x++)
+			out[(size_t)y * n + x] = src[(size_t)((2 * y + 1) * m / (2 * n)) * m +
+						     (size_t)((2 * x + 1) * m / (2 * n))];
+	free(src);
+	return out;
+}
+
+/*
+ * Replication reads its source size exactly along both axes at 1.25 and
+ * 1.5, with over half of the rows flat: the flat rows repeat too, but say
+ * nothing (no variation across them), and the repeat pattern of m to n
+ * is fitted, not counted.  Exact: the readings are integers over n.
+ */
+static void replication_beside_flat_paint(void)
+{
+	static const int sources[] = { 205, 171, 128, 85 };
+	int n = 256, i;
+
+	for (i = 0; i < 4; i++) {
+		int m = sources[i];
+		float *p = replicated(m, n, m * 55 / 100, 3 + (uint32_t)i);
+		struct sharpness_result r;
+		struct error err = ERROR_INIT;
+
+		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+		CHECK(r.axis[0].nearest && r.axis[1].nearest);
+		CHECK_NEAR(r.effective_resolution_uv[0], (double)m / n, 0.5 / n);
+		CHECK_NEAR(r.effective_resolution_uv[1], (double)m / n, 0.5 / n);
+		free(p);
+	}
+}
+
+/* Flat paint alone repeats by chance along both axes: no replication is read into it. */
+static void flat_paint_is_not_replication(void)
+{
+	int n = 256;
+	float *p = replicated(n, n, n * 55 / 100, 11);
+	struct sharpness_result r;
+	struct error err = ERROR_INIT;
+
+	CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+	CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+	free(p);
+}
+
+TEST_MAIN("resampling",
+	  T(replication_beside_flat_paint),
+	  T(flat_paint_is_not_replication))
