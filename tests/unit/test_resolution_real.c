@@ -181,6 +181,25 @@ static void enlargement_sheen_cloth(void)
 	image_release(&crop);
 }
 
+static void enlargement_water_bottle(void)
+{
+	struct image crop = { 0 };
+
+	if (!crop_of("water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 896, 896, &crop))
+		TEST_SKIP("no WaterBottle base colour in %s", test_data_dir());
+	/*
+	 * Flat paint under crisp decals (the centre crop, as the bench's):
+	 * nearest reads exactly through the flat rows (the repeat pattern is
+	 * fitted, flat texels say nothing), and a decal edge's false source
+	 * gives way to the next candidate that shows locally.  Three cells
+	 * still miss (measured, docs/measurements.md): the bands of triangle
+	 * and Blackman-Harris x4 (0.31 and 0.32 for 0.25, no mirror
+	 * confirmed) and Lanczos-3 x3 in u (a decal's 52 of 256 confirms).
+	 */
+	enlargements_of("WaterBottle base colour", &crop, 0, 3);
+	image_release(&crop);
+}
+
 /* Linear luminance of a stored crop. */
 static float *linear_of(const struct image *crop)
 {
@@ -512,6 +531,7 @@ int main(int argc, char **argv)
 			T(enlargement_lee_colour),
 			T(enlargement_lee_normal),
 			T(enlargement_sheen_cloth),
+			T(enlargement_water_bottle),
 			T(own_resampler_and_one_axis),
 			T(blur_follows_the_convention),
 			T(originals_and_jpeg_q80),
