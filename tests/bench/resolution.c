@@ -6,7 +6,8 @@
  * does; the same enlargements along v only; Gaussian blurs; the original.
  * Prints markdown: measured u / v per filter x factor (!: outside 10% of
  * the truth: 1 / factor along an enlarged axis, what the original reads
- * along one that is not).
+ * along one that is not); per map the readings off, u and v apart (of
+ * 120), and in all the cells (u / v pairs, of 60 per map) with either off.
  *
  *   resolution CROP MAP[:normal] ...      (tests/bench/resolution.sh runs it)
  */
@@ -25,7 +26,7 @@ static const char *const filters[] = {
 };
 static const double factors[] = { 1.25, 1.5, 2.0, 3.0, 4.0 };
 static struct color_config *cfg;
-static int crop, misses, cells;
+static int crop, misses, cells, readings_off;
 static double original_uv[2];	/* what the current map's crop reads */
 
 static void to_8bit(struct image *img)
@@ -111,6 +112,7 @@ static void table(const struct image *c, int is_normal, int v_only)
 				       r.effective_resolution_uv[1], mv);
 				cells++;
 				misses += *mu || *mv;
+				readings_off += (*mu != 0) + (*mv != 0);
 			}
 			free(p);
 			image_release(&small);
@@ -155,8 +157,14 @@ static void one_map(const char *arg)
 	       strrchr(path, '/') ? strrchr(path, '/') + 1 : path,
 	       is_normal ? "normal map" : "colour, linear luminance", crop, crop, original_uv[0],
 	       original_uv[1]);
-	table(&c, is_normal, 0);
-	table(&c, is_normal, 1);
+	{
+		int before = readings_off, cells_before = cells;
+
+		table(&c, is_normal, 0);
+		table(&c, is_normal, 1);
+		printf("\n%d of %d readings (u and v apart) of this map outside 10%% of the truth.\n",
+		       readings_off - before, 2 * (cells - cells_before));
+	}
 	{
 		float *p = decoded(&c, is_normal), *b;
 		size_t n = (size_t)crop * crop * (is_normal ? 3 : 1), i;
