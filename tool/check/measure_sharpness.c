@@ -208,19 +208,21 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 
 	if (!ax->detected || ax->nearest)
 		return 0;
-	shows = malloc((size_t)nx * (size_t)ny);
+	shows = malloc((size_t)nx * (size_t)ny * (size_t)ax->ncand);
 	if (!shows)
 		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
+	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, shows, err)) {
+		free(shows);
+		return -1;
+	}
 	/* the first candidate that shows locally is the source (resampling_take) */
 	for (i = 0; i < ax->ncand; i++) {
+		const signed char *s = shows + (size_t)i * (size_t)nx * (size_t)ny;
+
 		resampling_take(ax, i, a ? plane0->h : plane0->w);
-		if (resampling_tiles(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, shows, err)) {
-			free(shows);
-			return -1;
-		}
 		for (t = 0, judged = 0, yes = 0; t < nx * ny; t++) {
-			judged += shows[t] >= 0;
-			yes += shows[t] > 0;
+			judged += s[t] >= 0;
+			yes += s[t] > 0;
 		}
 		if (judged > 0 && yes >= CONFIRM_SHARE * judged && blur >= 0.5 * ax->resolution)
 			break;

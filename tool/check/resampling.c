@@ -525,45 +525,55 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
 							     (re[2] * re[2] + im[2] * im[2]));
 }
 
-int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
-		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-		     signed char *out, struct error *err)
+/*
+ * The tiles for nf mirror frequencies f0[] at once (interpolation) or for
+ * replication (nf 1, f0 unused): out[i * nx * ny + t].  The texels of a
+ * tile line are gathered once for all of them.
+ */
+static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
+		     const double *f0, int nf, int a, int tile, int nx, int ny, signed char *out,
+		     struct error *err)
 {
-	int w = plane0->w, h = plane0->h, n = a ? h : w, t;
-	float *k = malloc(6 * (size_t)tile * sizeof(float));
+	int w = plane0->w, h = plane0->h, t, i;
+	size_t nt = (size_t)nx * (size_t)ny;
+	float *k = malloc(6 * (size_t)tile * (size_t)nf * sizeof(float));
 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
-	tile_kernels(axis->source / (2.0 * n), tile, k);
+	for (i = 0; i < nf; i++)
+		tile_kernels(f0[i], tile, k + 6 * (size_t)tile * (size_t)i);
 	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
-		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, i, j;
+		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, j, c;
 		int x1 = x0 + tile < w ? x0 + tile : w, y1 = y0 + tile < h ? y0 + tile : h;
-		double acc[3] = { 0, 0, 0 }, same = 0.0, pairs = 0.0;
+		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
 		float line[256];
 
-		out[t] = -1;
+		memset(acc, 0, sizeof(acc));
+		for (c = 0; c < nf; c++)
+			out[(size_t)c * nt + (size_t)t] = -1;
 		if (x1 - x0 < tile || y1 - y0 < tile)
 			continue;	/* partial tiles at the edges: too short a window */
 		for (j = 0; j < tile; j++) {
-			int full = 1;
+			int full = 1, ii;
 
-			for (i = 0; i < tile && full; i++) {
-				int x = a ? x0 + j : x0 + i, y = a ? y0 + i : y0 + j;
+			for (ii = 0; ii < tile && full; ii++) {
+				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
 
 				full = !mask || mask[(size_t)y * (size_t)w + (size_t)x];
-				line[i] = full ? plane_src_at(plane0, x, y) : 0.0f;
+				line[ii] = full ? plane_src_at(plane0, x, y) : 0.0f;
 			}
 			if (!full)
 				continue;
 			lines++;
 			if (axis->nearest) {
-				for (i = 1; i < tile; i++) {
+				for (ii = 1; ii < tile; ii++) {
 					pairs += 1.0;
-					same += line[i] == line[i - 1];
+					same += line[ii] == line[ii - 1];
 				}
 			} else {
-				tile_line(line, k, tile, acc);
+				for (c = 0; c < nf; c++)
+					tile_line(line, k + 6 * (size_t)tile * (size_t)c, tile, acc[c]);
 			}
 		}
 		if (lines < TILE_MIN_LINES)
@@ -574,10 +584,33 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 			out[t] = same >= TILE_REPEAT_SHARE * expect * pairs &&
 				 same <= (1.0 - 0.5 * axis->resolution) * pairs;
 		} else {
-			out[t] = acc[2] > 0.0 && sqrt(acc[0] * acc[0] + acc[1] * acc[1]) >=
-						 TILE_MIN_COHERENCE * acc[2];
+			for (c = 0; c < nf; c++)
+				out[(size_t)c * nt + (size_t)t] =
+					acc[c][2] > 0.0 && sqrt(acc[c][0] * acc[c][0] + acc[c][1] * acc[c][1]) >=
+							 TILE_MIN_COHERENCE * acc[c][2];
 		}
 	}
 	free(k);
 	return 0;
+}
+
+int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
+		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+		     signed char *out, struct error *err)
+{
+	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
+
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, nx, ny, out, err);
+}
+
+int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
+				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+				signed char *out, struct error *err)
+{
+	double f0[RESAMPLING_MAX_CANDIDATES];
+	int i;
+
+	for (i = 0; i < axis->ncand; i++)
+		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, nx, ny, out, err);
 }

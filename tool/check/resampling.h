@@ -83,4 +83,12 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
 		     signed char *out, struct error *err);
 
+/*
+ * The same for every candidate of an interpolated axis at once, in one
+ * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them).
+ */
+int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
+				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+				signed char *out, struct error *err);
+
 #endif
