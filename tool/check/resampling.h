@@ -17,8 +17,15 @@
  *   flips signs about some indices in every row it crosses, lands in a few
  *   spectral rows instead of all of them.
  * - Pixel replication ("nearest"): whole columns (rows) repeat their
- *   neighbour in a regular pattern, one repeat per n - m of them; JPEG
- *   noise aside this is exact.
+ *   neighbour in the pattern of m to n, line i repeating line i - 1 when
+ *   (i m + p) mod n >= m for a phase p; the pattern is fitted for every m
+ *   and p that the count of repeats allows, with texels of flat paint (no
+ *   variation across the axis) left out.  JPEG noise aside this is exact.
+ *
+ * The DCT may allow several sources (a decal's edges on flat paint flip
+ * signs about some index too); they are kept smallest first and the
+ * caller takes the first that shows locally (resampling_take,
+ * resampling_tiles_candidates).
  *
  * The DCT spectra come from the rows the band pass has prepared (filled
  * and deblocked), collected as it streams (resampling_collect_row is a
