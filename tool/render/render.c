@@ -5,6 +5,16 @@
  * normal mapping), then per sun one coherent stream of shadow rays from
  * the points that face it and the models' direct term.  Everything a tile
  * needs lives in per-thread scratch allocated once per thread.
+ *
+ * skin.12tap_combined's diffused light is gathered once per pixel and
+ * triangle, as MSAA shades once per pixel: the pixel's samples on one
+ * triangle form a group, and after the tile's last sample the 13 taps are
+ * read once at the group's mean UV, times the sum of its samples'
+ * post-scatter factors.  The kernel is a blur several texels wide
+ * (skin_12tap.h) and a pixel covers about a texel, so the samples'
+ * readings differ by the kernel's slope over a fraction of a texel; its
+ * specular, shadows and albedo stay per sample.  With --aa 1 a group is
+ * one sample, read at its own UV: the per-sample result.
  */
 #include <float.h>
 #include <math.h>
@@ -40,6 +50,7 @@ struct sample_point {
 	int back;			/* the camera sees the triangle's back */
 	/* a texture-space skin model's (skin_light.h): */
 	int skin;			/* 1: its diffuse light is read from opt->skin */
+	int grouped;			/* 1: ... once per pixel and triangle (struct skin_group) */
 	float post[3];			/* albedo^(1 - mix), the post-scatter factor */
 	float skin_ambient[3];		/* the shadow view: post * the diffused ambient light */
 };
@@ -49,9 +60,20 @@ struct acc_layout {
 	int sun, shadow, hits, n, p, albedo, direct, ambient, vis, ao, stride;
 };
 
+/* The samples of one pixel on one triangle of a grouped skin material (see the top). */
+struct skin_group {
+	uint32_t tri;
+	int material;
+	float u, v;			/* sums of the samples' UVs ... */
+	float post[3];			/* ... and of their post-scatter factors */
+	int count;
+};
+
 struct thread_scratch {
 	struct RTCRayHit *prim;		/* TILE_PIXELS */
 	struct sample_point *sp;	/* TILE_PIXELS */
+	struct skin_group *group;	/* TILE_PIXELS * aa^2: pixel i's groups from i * aa^2 */
+	int *ngroups;			/* TILE_PIXELS */
 	struct RTCRay *shadow;		/* TILE_PIXELS * sun_samples */
 	float *acc;			/* TILE_PIXELS * layout.stride */
 	size_t *material_samples;
@@ -185,7 +207,9 @@ static void skin_setup(const struct render_ctx *c, struct sample_point *sp, cons
 
 	for (ch = 0; ch < 3; ch++)
 		sp->post[ch] = skin_albedo_factor(sp->in.albedo[ch], 1.0 - p->albedo_mix);
-	if (sl->has_ambient) {
+	if (sl->has_ambient && sp->grouped) {
+		sp->skin_ambient[0] = sp->skin_ambient[1] = sp->skin_ambient[2] = 0.0f;	/* the group's */
+	} else if (sl->has_ambient) {
 		skin_light_read(sl, sp->material, sl->nsuns, sp->in.u, sp->in.v_coord, sp->skin_ambient);
 		for (ch = 0; ch < 3; ch++)
 			sp->skin_ambient[ch] *= sp->post[ch];
@@ -293,6 +317,7 @@ static void shade_setup(const struct render_ctx *c, const struct RTCRayHit *h,
 	in->ng = ni;
 	sp->ng = ng;
 	sp->skin = c->opt->skin && shading_texture_space(rm->shading.model);
+	sp->grouped = sp->skin && rm->shading.model == MODEL_SKIN_12TAP_COMBINED;
 	if (sp->skin)
 		skin_setup(c, sp, &rm->shading.skin);
 }
@@ -385,9 +410,10 @@ static void shade_sun(const struct render_ctx *c, struct thread_scratch *ts, int
 		a = ts->acc + (size_t)acc_index[i] * (size_t)lay->stride;
 		if (sp->skin) {
 			/* the diffused light (sun and ambient) from texture space, the specular unblurred */
-			float light[3];
+			float light[3] = { 0.0f, 0.0f, 0.0f };
 
-			skin_light_read(opt->skin, sp->material, k, sp->in.u, sp->in.v_coord, light);
+			if (!sp->grouped)	/* else the group's, after the tile's last sample */
+				skin_light_read(opt->skin, sp->material, k, sp->in.u, sp->in.v_coord, light);
 			for (ch = 0; ch < 3; ch++) {
 				float beauty = opt->sun_irradiance[ch] * vis * out.direct[ch] + sp->post[ch] * light[ch];
 
@@ -422,6 +448,70 @@ static void shade_sun(const struct render_ctx *c, struct thread_scratch *ts, int
 	ts->shading_s += t2 - t1;
 }
 
+/* Sample sp joins pixel i's group of its triangle (aa2 = aa^2 groups a pixel at most). */
+static void skin_group_add(struct thread_scratch *ts, int aa2, int i, const struct sample_point *sp)
+{
+	struct skin_group *g = ts->group + (size_t)i * (size_t)aa2;
+	int j, n = ts->ngroups[i], ch;
+
+	for (j = 0; j < n && g[j].tri != sp->tri; j++)
+		;
+	if (j == n) {
+		memset(&g[j], 0, sizeof(g[j]));
+		g[j].tri = sp->tri;
+		g[j].material = sp->material;
+		ts->ngroups[i]++;
+	}
+	g[j].u += sp->in.u;
+	g[j].v += sp->in.v_coord;
+	for (ch = 0; ch < 3; ch++)
+		g[j].post[ch] += sp->post[ch];
+	g[j].count++;
+}
+
+/*
+ * Every group's diffused light, read once at its mean UV, added where
+ * shade_sun() and skin_setup() add a sample's: each sun's frame and the
+ * direct AOV, and the ambient one's to the shadow view and the ambient
+ * AOV (and out of the direct one).
+ */
+static void skin_groups_shade(const struct render_ctx *c, struct thread_scratch *ts, int n)
+{
+	const struct skin_light *sl = c->opt->skin;
+	const struct acc_layout *lay = &c->lay;
+	int aa2 = c->opt->aa * c->opt->aa, i, j, k, ch;
+
+	for (i = 0; i < n; i++) {
+		float *a = ts->acc + (size_t)i * (size_t)lay->stride;
+
+		for (j = 0; j < ts->ngroups[i]; j++) {
+			const struct skin_group *g = ts->group + (size_t)i * (size_t)aa2 + j;
+			float inv = 1.0f / (float)g->count, u = g->u * inv, v = g->v * inv, light[3];
+
+			for (k = 0; k < c->opt->nsuns; k++) {
+				skin_light_read(sl, g->material, k, u, v, light);
+				for (ch = 0; ch < 3; ch++) {
+					float t = g->post[ch] * light[ch];
+
+					a[lay->sun + 3 * k + ch] += t;
+					if (k == 0)
+						a[lay->direct + ch] += t;
+				}
+			}
+			if (!sl->has_ambient)
+				continue;
+			skin_light_read(sl, g->material, sl->nsuns, u, v, light);
+			for (ch = 0; ch < 3; ch++) {
+				float t = g->post[ch] * light[ch];
+
+				a[lay->shadow + ch] += t;
+				a[lay->ambient + ch] += t;
+				a[lay->direct + ch] -= t;
+			}
+		}
+	}
+}
+
 static void render_tile(const struct render_ctx *c, struct thread_scratch *ts, int tile)
 {
 	const struct render_options *opt = c->opt;
@@ -436,6 +526,7 @@ static void render_tile(const struct render_ctx *c, struct thread_scratch *ts, i
 	int s, i, k, x, y;
 
 	memset(ts->acc, 0, (size_t)n * (size_t)lay->stride * sizeof(float));
+	memset(ts->ngroups, 0, (size_t)n * sizeof(int));
 	for (i = 0, y = y0; y < y1; y++)
 		for (x = x0; x < x1; x++, i++) {
 			pixel_index[i] = y * cam->width + x;
@@ -472,6 +563,8 @@ static void render_tile(const struct render_ctx *c, struct thread_scratch *ts, i
 			cr.ddx = v3_scale(cr.ddx, inv_n);
 			cr.ddy = v3_scale(cr.ddy, inv_n);
 			shade_setup(c, &ts->prim[i], &cr, ts, sp);
+			if (sp->grouped)
+				skin_group_add(ts, N * N, i, sp);
 			ts->material_samples[sp->material]++;
 			ts->covered++;
 			a = ts->acc + (size_t)i * (size_t)lay->stride;
@@ -492,6 +585,12 @@ static void render_tile(const struct render_ctx *c, struct thread_scratch *ts, i
 		ts->shading_s += t2 - t1;
 		for (k = 0; k < opt->nsuns; k++)
 			shade_sun(c, ts, n, k, s, pixel_index, acc_index);
+	}
+	if (opt->skin) {
+		double t0 = clock_wall_seconds();
+
+		skin_groups_shade(c, ts, n);
+		ts->shading_s += clock_wall_seconds() - t0;
 	}
 
 	/* means over the pixel's samples (frames) or its covered samples (AOVs) */
@@ -604,6 +703,8 @@ static void scratch_free(struct thread_scratch *ts)
 	free(ts->sp);
 	free(ts->shadow);
 	free(ts->acc);
+	free(ts->group);
+	free(ts->ngroups);
 	free(ts->material_samples);
 }
 
@@ -615,8 +716,10 @@ static int scratch_alloc(struct thread_scratch *ts, const struct render_ctx *c, 
 	ts->sp = malloc(TILE_PIXELS * sizeof(*ts->sp));
 	ts->shadow = malloc((size_t)TILE_PIXELS * (size_t)c->opt->sun_samples * sizeof(*ts->shadow));
 	ts->acc = malloc((size_t)TILE_PIXELS * (size_t)c->lay.stride * sizeof(float));
+	ts->group = malloc((size_t)TILE_PIXELS * (size_t)(c->opt->aa * c->opt->aa) * sizeof(*ts->group));
+	ts->ngroups = malloc(TILE_PIXELS * sizeof(*ts->ngroups));
 	ts->material_samples = calloc((size_t)nmaterials, sizeof(size_t));
-	if (ts->prim && ts->sp && ts->shadow && ts->acc && ts->material_samples)
+	if (ts->prim && ts->sp && ts->shadow && ts->acc && ts->group && ts->ngroups && ts->material_samples)
 		return 0;
 	scratch_free(ts);
 	return -1;
