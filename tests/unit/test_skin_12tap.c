@@ -11,6 +11,11 @@
  *   texel^2; E|O|^2 = 9.90, 1.88, 0.76 units^2 for R, G, B
  *   (SHADING-REFERENCE 2.3, 3 digits);
  *   combined at a texel centre is separate there;
+ *   the packed lightmap (skin_lightmap_pack: validity in A, premultiplied)
+ *   gives the per-corner reads' result on a map with holes and borders,
+ *   to float rounding: a sum of at most 13 x 4 products of terms below 1
+ *   and 2, relative error under 52 * 2^-24 = 3.1e-6 per sum, 2e-5 for the
+ *   two sums and the division with margin;
  *   the fit recovers a known scale from the kernel's own output, and
  *   against skin.reference at a shadow edge lands between the per-channel
  *   edge fits SHADING-REFERENCE 2.3 reports (0.30 G, 0.35 B, 0.45 R mm per
@@ -125,6 +130,56 @@ static void test_combined_is_separate(void)
 	free(sep);
 }
 
+static void test_packed_is_unpacked(void)
+{
+	enum { N = 40 };
+	struct skin_lightmap lm;
+	struct skin_stretch st;
+	struct error err = ERROR_INIT;
+	float *e = malloc(3 * N * N * sizeof(float)), *plain = malloc(3 * 97 * 97 * sizeof(float));
+	uint8_t *cov = malloc(N * N);
+	int x, y, c, i, j, ret[97 * 97], read = 0;
+	double worst = 0.0;
+
+	/* an island with a hole and ragged borders, gutters unpadded (renormalisation alone) */
+	for (y = 0; y < N; y++)
+		for (x = 0; x < N; x++) {
+			int dx = x - 20, dy = y - 18;
+			cov[y * N + x] = dx * dx + dy * dy < 17 * 17 && !(abs(dx - 3) < 3 && abs(dy + 2) < 2) &&
+					 (x * 7 + y * 3) % 11 != 0;
+			for (c = 0; c < 3; c++)
+				e[3 * (y * N + x) + c] = cov[y * N + x] ? 0.1f + 0.9f * (float)((x * (c + 3) + y * 5) % 17) / 16.0f
+							       : NAN;
+		}
+	CHECK_OK(skin_lightmap_prepare(&lm, N, N, e, cov, 0, &err), &err);
+	CHECK_OK(skin_stretch_uniform(&st, N, N, 0.1f, 0.1f, &err), &err);
+	/* 97 x 97 points from just off the map's left and top edges to past its right and bottom */
+	for (j = 0; j < 97; j++)
+		for (i = 0; i < 97; i++)
+			ret[j * 97 + i] = skin_12tap_at(&lm, &st, 0.4, 1e-6, -0.01 + 1.02 * i / 96.0,
+							-0.01 + 1.02 * j / 96.0, plain + 3 * (j * 97 + i));
+	CHECK_OK(skin_lightmap_pack(&lm, 0, &err), &err);
+	for (j = 0; j < 97; j++)
+		for (i = 0; i < 97; i++) {
+			float o[3];
+			const float *q = plain + 3 * (j * 97 + i);
+
+			CHECK(skin_12tap_at(&lm, &st, 0.4, 1e-6, -0.01 + 1.02 * i / 96.0, -0.01 + 1.02 * j / 96.0, o) ==
+			      ret[j * 97 + i]);
+			for (c = 0; c < 3; c++)
+				worst = fmax(worst, fabs((double)o[c] - q[c]) / fmax(fabs((double)q[c]), 1e-3));
+			read += ret[j * 97 + i];
+		}
+	CHECK(worst <= 2e-5);
+	/* the fixture has what it is for: a hole texel, and points both on and off the island */
+	CHECK(!lm.valid[16 * N + 23] && read > 0 && read < 97 * 97);
+	skin_lightmap_release(&lm);
+	skin_stretch_release(&st);
+	free(e);
+	free(cov);
+	free(plain);
+}
+
 static void test_fit_known_scale(void)
 {
 	enum { N = 48 };
@@ -183,5 +238,6 @@ static void test_fit_against_reference(void)
 }
 
 TEST_MAIN("skin_12tap",
-	  T(test_delta_response), T(test_combined_is_separate), T(test_fit_known_scale),
+	  T(test_delta_response), T(test_combined_is_separate), T(test_packed_is_unpacked),
+	  T(test_fit_known_scale),
 	  T(test_fit_against_reference))

@@ -10,10 +10,14 @@ typedef float v4sf __attribute__((vector_size(16)));
 
 /*
  * The kernel at texel coordinates (x, y) with texel sizes (su, sv) mm.
- * A tap whose four bilinear corners are all inside the map and valid (an
- * island's interior: nearly all of them) is read directly, from the
- * packed RGBA copy when the lightmap has one; the others go through
- * skin_tap_bilinear(), which drops the corners it may not read.
+ * A tap whose four bilinear corners are inside the map is read directly:
+ * from the packed RGBA copy when the lightmap has one, whose texels hold
+ * (rgb, 1) where valid and 0 elsewhere (skin_lightmap_pack), so one
+ * bilinear read gives skin_tap_bilinear()'s sum over the valid corners in
+ * rgb and their weight in A with no test per corner; without it, when
+ * all four corners are valid (an island's interior: nearly every tap).
+ * The others go through skin_tap_bilinear(), which drops the corners it
+ * may not read.
  */
 static int taps_at(const struct skin_lightmap *lm, double x, double y, double su, double sv,
 		   double scale_mm, float out[3])
@@ -24,6 +28,7 @@ static int taps_at(const struct skin_lightmap *lm, double x, double y, double su
 	float ar = 0, ag = 0, ab = 0, ur = 0, ug = 0, ub = 0;
 	v4sf acc4 = { 0, 0, 0, 0 }, used4 = { 0, 0, 0, 0 };
 	int i, any = 0;
+	float any4 = 0.0f;	/* the packed reads' coverage: > 0 when one read a valid texel */
 
 	for (i = 0; i < SKIN_12TAP; i++) {
 		const float wr = (float)skin_12tap_weight[i][0], wg = (float)skin_12tap_weight[i][1];
@@ -35,23 +40,24 @@ static int taps_at(const struct skin_lightmap *lm, double x, double y, double su
 		if (fx0 >= 0.0f && fy0 >= 0.0f && x0 + 1 < w && y0 + 1 < h) {
 			size_t i0 = (size_t)y0 * (size_t)w + (size_t)x0;
 			const uint8_t *v = lm->valid + i0;
+			float fx = tx - fx0, fy = ty - fy0;
+			float b00 = (1.0f - fx) * (1.0f - fy), b01 = fx * (1.0f - fy);
+			float b10 = (1.0f - fx) * fy, b11 = fx * fy;
 
+			if (lm->rgba) {
+				/* four 4-wide loads and multiply-adds instead of twelve of each, and no branch */
+				const v4sf *q0 = (const v4sf *)(lm->rgba + 4 * i0), *q1 = q0 + w;
+				const v4sf wv = { wr, wg, wb, 0.0f };
+				v4sf t = b00 * q0[0] + b01 * q0[1] + b10 * q1[0] + b11 * q1[1];
+
+				acc4 += wv * t;
+				used4 += wv * t[3];
+				any4 += t[3];
+				continue;
+			}
 			if (v[0] && v[1] && v[w] && v[w + 1]) {
 				const float *p0 = lm->irradiance + 3 * i0, *p1 = p0 + 3 * (size_t)w;
-				float fx = tx - fx0, fy = ty - fy0;
-				float b00 = (1.0f - fx) * (1.0f - fy), b01 = fx * (1.0f - fy);
-				float b10 = (1.0f - fx) * fy, b11 = fx * fy;
 
-				if (lm->rgba) {
-					/* four 4-wide loads and multiply-adds instead of twelve of each */
-					const v4sf *q0 = (const v4sf *)(lm->rgba + 4 * i0), *q1 = q0 + w;
-					const v4sf wv = { wr, wg, wb, 0.0f };
-
-					acc4 += wv * (b00 * q0[0] + b01 * q0[1] + b10 * q1[0] + b11 * q1[1]);
-					used4 += wv;
-					any = 1;
-					continue;
-				}
 				ar += wr * (b00 * p0[0] + b01 * p0[3] + b10 * p1[0] + b11 * p1[3]);
 				ag += wg * (b00 * p0[1] + b01 * p0[4] + b10 * p1[1] + b11 * p1[4]);
 				ab += wb * (b00 * p0[2] + b01 * p0[5] + b10 * p1[2] + b11 * p1[5]);
@@ -79,6 +85,7 @@ static int taps_at(const struct skin_lightmap *lm, double x, double y, double su
 	ur += used4[0];
 	ug += used4[1];
 	ub += used4[2];
+	any |= any4 > 0.0f;
 	out[0] = ur > 0.0f ? ar / ur : 0.0f;
 	out[1] = ug > 0.0f ? ag / ug : 0.0f;
 	out[2] = ub > 0.0f ? ab / ub : 0.0f;

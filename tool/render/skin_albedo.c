@@ -4,8 +4,9 @@
 
 float skin_albedo_factor(float albedo, double exponent)
 {
-	float a = fminf(fmaxf(albedo, 0.0f), 1.0f);	/* fmaxf(NaN, 0) is 0 */
-	double e = fmin(fmax(exponent, 0.0), 1.0);
+	/* comparisons, not fminf/fmaxf (libm calls without -ffast-math): the final pass calls this per sample */
+	float a = albedo > 0.0f ? (albedo < 1.0f ? albedo : 1.0f) : 0.0f;	/* NaN -> 0 */
+	double e = exponent > 0.0 ? (exponent < 1.0 ? exponent : 1.0) : 0.0;
 
 	/* the default mix: the final pass calls this per sample, and sqrt is exact where pow need not be */
 	if (e == 0.5)

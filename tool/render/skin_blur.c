@@ -110,17 +110,25 @@ int skin_lightmap_prepare(struct skin_lightmap *lm, int width, int height, const
 	return 0;
 }
 
-int skin_lightmap_pack(struct skin_lightmap *lm, struct error *err)
+int skin_lightmap_pack(struct skin_lightmap *lm, int threads, struct error *err)
 {
-	size_t n = (size_t)lm->width * (size_t)lm->height, i;
+	ptrdiff_t n = (ptrdiff_t)lm->width * lm->height, i;
 
 	free(lm->rgba);
-	lm->rgba = aligned_alloc(16, 16 * (n ? n : 1));	/* a multiple of the alignment, as C11 asks */
+	lm->rgba = aligned_alloc(16, 16 * (size_t)(n ? n : 1));	/* a multiple of the alignment, as C11 asks */
 	if (!lm->rgba)
 		return error_set(err, ERR_NOMEM, "out of memory for a %dx%d lightmap", lm->width, lm->height);
+	/* per texel, so any thread count packs the same */
+	#pragma omp parallel for schedule(static) num_threads(skin_threads(threads))
 	for (i = 0; i < n; i++) {
-		memcpy(lm->rgba + 4 * i, lm->irradiance + 3 * i, 3 * sizeof(float));
-		lm->rgba[4 * i + 3] = 0.0f;
+		float *q = lm->rgba + 4 * i;
+
+		if (lm->valid[i]) {
+			memcpy(q, lm->irradiance + 3 * i, 3 * sizeof(float));
+			q[3] = 1.0f;
+		} else {
+			q[0] = q[1] = q[2] = q[3] = 0.0f;	/* whatever irradiance holds there: NaN reads 0 */
+		}
 	}
 	return 0;
 }

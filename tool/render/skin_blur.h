@@ -41,8 +41,8 @@ struct skin_lightmap {
 	float *irradiance;	/* 3 * w * h linear RGB, padded */
 	uint8_t *covered;	/* the caller's coverage (texels that are surface) */
 	uint8_t *valid;		/* covered and finite, or padded: what taps may read */
-	float *rgba;		/* NULL, or the irradiance 4 floats a texel, 16-byte aligned
-				   (skin_lightmap_pack: the 12-tap kernel reads it 4 wide) */
+	float *rgba;		/* NULL, or (irradiance, 1) at valid texels and 0 elsewhere, 16-byte
+				   aligned (skin_lightmap_pack: the 12-tap kernel reads it 4 wide) */
 };
 
 /*
@@ -54,10 +54,12 @@ int skin_lightmap_prepare(struct skin_lightmap *lm, int width, int height, const
 			  const uint8_t *coverage, int pad_texels, struct error *err);
 void skin_lightmap_release(struct skin_lightmap *lm);	/* NULL-safe */
 /*
- * lm->rgba <- the irradiance with a fourth float per texel (0), so a
- * bilinear tap is four 4-wide loads; the same values as lm->irradiance.
+ * lm->rgba <- the irradiance premultiplied by validity, with validity as
+ * a fourth float: (rgb, 1) at valid texels, 0 elsewhere.  A bilinear read
+ * of it is four 4-wide loads whose rgb is skin_tap_bilinear()'s sum over
+ * the valid corners and whose A is the weight of those corners.
  */
-int skin_lightmap_pack(struct skin_lightmap *lm, struct error *err);
+int skin_lightmap_pack(struct skin_lightmap *lm, int threads, struct error *err);
 
 /*
  * Fills the texels of out (channels per texel) that are valid but not

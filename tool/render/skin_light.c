@@ -249,7 +249,7 @@ int skin_light_pass(struct skin_light *sl, const struct render_scene *s, int thr
 		/* the 12 taps read a packed lightmap 4 wide (skin_lightmap_pack) */
 		for (k = 0; k < sl->nlights; k++)
 			if ((model == MODEL_SKIN_12TAP_COMBINED || model == MODEL_SKIN_12TAP_SEPARATE) &&
-			    !m->lm[k].rgba && skin_lightmap_pack(&m->lm[k], err))
+			    !m->lm[k].rgba && skin_lightmap_pack(&m->lm[k], threads, err))
 				return -1;
 		if (model != MODEL_SKIN_SOG && model != MODEL_SKIN_12TAP_SEPARATE && model != MODEL_SKIN_REFERENCE)
 			continue;	/* combined reads the lightmap; the others have no texture-space light */
