@@ -13,6 +13,12 @@
 # texture-space passes (the shared lightmap included) plus its final pass;
 # the set-up once per asset (texel G-buffers, stretch maps) is listed
 # apart, as it is paid once and not per frame.
+#
+# The 1.5x target is then measured again with less noise: skin.lambert and
+# skin.12tap_combined rendered alone (--model, the sun view), in turns,
+# three times each, the best frame of each (texture-space lightmap and
+# pass + the final pass's wall, from -vv), so that other processes' share
+# of the cores falls on both alike.
 set -eu
 BUILD=$1
 FRAG=$2
@@ -37,6 +43,39 @@ bench_cmd "lightable render head.asset --compare --size ${SIZE}x$SIZE --texture-
 bench_time "$W/cmp" "$LT" render "$W/head.asset" --compare --size "${SIZE}x$SIZE" --texture-size "$TEX" \
 	-o "$W/compare.png" --format json
 load1=$(cut -d' ' -f1-3 /proc/loadavg)
+
+TURNS=3
+[ "$BENCH_QUICK" = 1 ] && TURNS=1
+bench_cmd "lightable render head.asset --model MODEL --size ${SIZE}x$SIZE --texture-size $TEX --view sun -o turn.png -vv   (MODEL: skin.lambert, skin.12tap_combined; $TURNS turns)"
+i=0
+while [ $i -lt $TURNS ]; do
+	i=$((i + 1))
+	for m in skin.lambert skin.12tap_combined; do
+		bench_time "$W/turn.$m.$i" "$LT" render "$W/head.asset" --model "$m" --size "${SIZE}x$SIZE" \
+			--texture-size "$TEX" --view sun -o "$W/turn.png" -vv
+	done
+done
+load2=$(cut -d' ' -f1-3 /proc/loadavg)
+python3 - "$W" "$TURNS" >"$W/turns.md" <<'PY'
+import re, sys
+w, turns = sys.argv[1], int(sys.argv[2])
+def frame(path):
+    t = open(path).read()
+    final = sum(float(x) for x in re.search(r"timings: .*primary ([0-9.]+) ms, shading ([0-9.]+) ms, "
+                                            r"shadow ([0-9.]+) ms", t).groups())
+    m = re.search(r"lightmaps ([0-9.]+) ms .*passes ([0-9.]+) ms", t)
+    return final, (float(m.group(1)) + float(m.group(2))) if m else 0.0
+best = {}
+for m in ("skin.lambert", "skin.12tap_combined"):
+    runs = [frame("%s/turn.%s.%d.out" % (w, m, i)) for i in range(1, turns + 1)]
+    best[m] = min(runs, key=lambda r: r[0] + r[1])
+    print("| %s | %.0f | %.0f | %.0f | %s |" % (m, best[m][1], best[m][0], sum(best[m]),
+          ", ".join("%.0f" % sum(r) for r in runs)))
+f = sum(best["skin.12tap_combined"]) / sum(best["skin.lambert"])
+print()
+print("- skin.12tap_combined, best of %d in turns: %.2fx lambert's frame, target <= 1.5x: %s" %
+      (turns, f, "met" if f <= 1.5 else "NOT met"))
+PY
 
 python3 - "$W/cmp.out" >"$W/table.md" <<'PY'
 import json, sys
@@ -73,6 +112,14 @@ PY
 	echo "processes' share of the 2 cores, and the ratios are the comparable figures."
 	echo "skin.reference's own error against a brute-force convolution of a small patch is"
 	echo "tested in tests/unit/test_skin_reference.c."
+	echo
+	echo "The 1.5x target alone, with less noise: each model rendered by itself (\`--model\`, the sun"
+	echo "view), in $TURNS turns, the best frame of each (texture-space lightmap and pass, then the final"
+	echo "pass; load average $load1 before, $load2 after):"
+	echo
+	echo "| model | texture ms | final ms | frame ms | every turn's frame ms |"
+	echo "|---|---:|---:|---:|---|"
+	cat "$W/turns.md"
 	echo
 	echo "Reproduce (head.asset as above):"
 	echo
