@@ -21,7 +21,8 @@
  *
  * The render (render.h) adds, per sample of such a material and sun k,
  *   albedo^(1 - mix) * skin_light_read(sl, material, k, u, v)
- * to the model's specular; its shadow view reads the ambient light the
+ * to the model's specular (for skin.12tap_combined, one read per pixel
+ * and triangle at the mean UV of its samples there, render.c); its shadow view reads the ambient light the
  * same way (light index nsuns), or, when the lightmaps were made without
  * it, takes the talk's unblurred ambient E_ambient AO albedo.
  *
