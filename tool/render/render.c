@@ -10,11 +10,12 @@
  * triangle, as MSAA shades once per pixel: the pixel's samples on one
  * triangle form a group, and after the tile's last sample the 13 taps are
  * read once at the group's mean UV, times the sum of its samples'
- * post-scatter factors.  The kernel is a blur several texels wide
- * (skin_12tap.h) and a pixel covers about a texel, so the samples'
- * readings differ by the kernel's slope over a fraction of a texel; its
- * specular, shadows and albedo stay per sample.  With --aa 1 a group is
- * one sample, read at its own UV: the per-sample result.
+ * post-scatter factors: a quarter of the reads at 2x2 samples.  The read
+ * at the mean equals the mean of the reads where the gathered light is
+ * linear across the pixel and differs where the lightmap steps inside it
+ * (cast shadow edges, normal-map detail; docs/skin.md says by how much on
+ * the head).  Specular, shadows and albedo stay per sample.  With --aa 1
+ * a group is one sample, read at its own UV: the per-sample result.
  */
 #include <float.h>
 #include <math.h>
