@@ -47,15 +47,15 @@ endif
 # and what tests and benches add.
 DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
              libopenmesh-dev libembree-dev libinih-dev libcjson-dev \
-             libkissfft-dev fonts-dejavu-core
+             libkissfft-dev libpng-dev fonts-dejavu-core
 DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-commit
 DEPS_BENCH = $(DEPS_TEST) blender time
 
-PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
+PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle libpng 2>/dev/null)
 # OpenImageIO is linked only into the module io/image_oiio.cpp becomes
 # (io/image_io_plugin.h): its ~260 libraries are loaded when an image is
 # read, not at every start.
-PKG_LIBS   := $(shell pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle 2>/dev/null)
+PKG_LIBS   := $(shell pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle libpng 2>/dev/null)
 OIIO_LIBS  := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
 # major.minor.patch, as the headers spell it (Debian's .pc says 2.4.7.1)
 OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null | cut -d. -f1-3)
@@ -64,7 +64,8 @@ OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null | cut -d
 # compiles, not left to a missing-header error (make deps installs them).
 DEV_HEADERS = libopenimageio-dev:OpenImageIO/imageio.h libopencolorio-dev:OpenColorIO/OpenColorIO.h \
               libopenmesh-dev:OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh libembree-dev:embree3/rtcore.h \
-              libinih-dev:ini.h libcjson-dev:cjson/cJSON.h libkissfft-dev:kissfft/kiss_fft.h
+              libinih-dev:ini.h libcjson-dev:cjson/cJSON.h libkissfft-dev:kissfft/kiss_fft.h \
+              libpng-dev:png.h
 
 CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' \
            -DLIGHTABLE_OIIO_VERSION='"$(OIIO_VERSION)"' -D_POSIX_C_SOURCE=200809L

@@ -1,5 +1,6 @@
 /*
- * image_io.h - image files through OpenImageIO (io/image_oiio.cpp).
+ * image_io.h - image files through OpenImageIO (io/image_oiio.cpp), PNG
+ * read through libpng (io/image_png.c).
  *
  * Reads any format OpenImageIO reads into struct image (values as stored,
  * integers normalised to 0..1, row 0 = top) and tells the file's colour
@@ -62,6 +63,16 @@ struct image_u8 {
 int image_read_8bit(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
 		    struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
 void image_u8_release(struct image_u8 *img) LT_NOEXCEPT;	/* NULL-safe, idempotent */
+/*
+ * The reads above take a PNG file through libpng directly (io/image_png.h),
+ * every other file through OpenImageIO.  These two always take
+ * OpenImageIO, whatever the file: for the benchmark's decode baseline and
+ * the test that compares both readers.
+ */
+int image_read_8bit_oiio(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+			 struct image *img, struct image_info *info, struct error *err) LT_NOEXCEPT;
+int image_read_info_oiio(const char *path, const struct image_read_options *opt, struct image_info *info,
+			 struct error *err) LT_NOEXCEPT;
 
 struct image_meta {
 	const char *name;	/* e.g. "lightable:samples" or "ImageDescription" */

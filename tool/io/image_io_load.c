@@ -8,6 +8,10 @@
  * (tests and benches one folder down), <exe dir>/../lib/lightable/ (an
  * installed tree).  It is loaded at most once (pthread_once); a failure
  * is remembered and every call returns it as ERR_INTERNAL.
+ *
+ * Reads of a file that starts with the PNG signature go to io/image_png.c
+ * instead (libpng, the same results): a check of PNG maps never loads
+ * the module.  Everything else, and every write, goes to the module.
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -19,6 +23,7 @@
 #include <unistd.h>
 #include "io/image_io.h"
 #include "io/image_io_plugin.h"
+#include "io/image_png.h"
 
 static const struct image_io_table *table;
 static char load_error[1000];
@@ -121,6 +126,8 @@ int image_io_load(struct error *err)
 int image_read_info(const char *path, const struct image_read_options *opt, struct image_info *info,
 		    struct error *err)
 {
+	if (image_png_is(path))
+		return image_png_read_info(path, opt, info, err);
 	FORWARD(read_info(path, opt, info, err));
 }
 
@@ -129,6 +136,8 @@ int image_read(const char *path, const struct image_read_options *opt, struct im
 {
 	if (img)
 		memset(img, 0, sizeof(*img));
+	if (image_png_is(path))
+		return image_png_read(path, opt, img, info, err);
 	FORWARD(read(path, opt, img, info, err));
 }
 
@@ -139,7 +148,25 @@ int image_read_8bit(const char *path, const struct image_read_options *opt, stru
 		memset(img, 0, sizeof(*img));
 	if (img8)
 		memset(img8, 0, sizeof(*img8));
+	if (image_png_is(path))
+		return image_png_read_8bit(path, opt, img8, img, info, err);
 	FORWARD(read_8bit(path, opt, img8, img, info, err));
+}
+
+int image_read_8bit_oiio(const char *path, const struct image_read_options *opt, struct image_u8 *img8,
+			 struct image *img, struct image_info *info, struct error *err)
+{
+	if (img)
+		memset(img, 0, sizeof(*img));
+	if (img8)
+		memset(img8, 0, sizeof(*img8));
+	FORWARD(read_8bit(path, opt, img8, img, info, err));
+}
+
+int image_read_info_oiio(const char *path, const struct image_read_options *opt, struct image_info *info,
+			 struct error *err)
+{
+	FORWARD(read_info(path, opt, info, err));
 }
 
 void image_u8_release(struct image_u8 *img)
