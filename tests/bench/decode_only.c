@@ -1,11 +1,14 @@
 /*
  * decode_only.c - the baseline of the check benchmarks (docs/benchmarks.md):
  * decodes images with OpenImageIO and nothing else, an 8-bit file as
- * 8-bit (image_read_8bit(): OpenImageIO's UINT8 read, no conversion to
- * float), any other into floats; the fastest a reader of these files can
- * be through OpenImageIO.
+ * 8-bit (image_read_8bit_oiio(): OpenImageIO's UINT8 read, no conversion
+ * to float), any other into floats; the fastest a reader of these files
+ * can be through OpenImageIO.  With --png, the reader the tool itself
+ * uses (image_read_8bit(): a PNG through libpng directly, io/image_png.c,
+ * anything else through OpenImageIO), to show what the direct reader
+ * saves.
  *
- *   decode_only FILE...
+ *   decode_only [--png] FILE...
  *
  * Linked with the tool's objects, so the process starts up as lightable
  * does (the same OpenImageIO module to load, io/image_io_plugin.h);
@@ -16,6 +19,7 @@
  * when a file cannot be read.
  */
 #include <stdio.h>
+#include <string.h>
 #include <time.h>
 #include "io/image_io.h"
 
@@ -29,19 +33,26 @@ static double now(void)
 
 int main(int argc, char **argv)
 {
-	int i, status = 0;
+	int i = 1, status = 0, direct = 0;
 
-	if (argc < 2) {
-		fprintf(stderr, "usage: decode_only FILE...\n");
+	if (argc > 1 && !strcmp(argv[1], "--png")) {
+		direct = 1;
+		i++;
+	}
+	if (i >= argc) {
+		fprintf(stderr, "usage: decode_only [--png] FILE...\n");
 		return 2;
 	}
-	for (i = 1; i < argc; i++) {
+	for (; i < argc; i++) {
 		struct image img = { 0, 0, 0, NULL };
 		struct image_u8 img8 = { 0, 0, 0, NULL };
 		struct error err = ERROR_INIT;
 		double t0 = now(), t1;
 
-		if (image_read_8bit(argv[i], NULL, &img8, &img, NULL, &err)) {
+		int rc = direct ? image_read_8bit(argv[i], NULL, &img8, &img, NULL, &err) :
+				  image_read_8bit_oiio(argv[i], NULL, &img8, &img, NULL, &err);
+
+		if (rc) {
 			fprintf(stderr, "decode_only: %s\n", err.msg);
 			status = 1;
 			continue;

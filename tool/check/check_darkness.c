@@ -9,9 +9,27 @@
 #include <stdlib.h>
 #include "check/checks.h"
 
-static int is_dark(const struct map_state *s, size_t i, const void *level)
+/*
+ * The float t with v < t exactly when v < level, for every float v: the
+ * loops then compare floats, not each texel converted to double.  With
+ * f = (float)level, the nearest float: when f < level no float lies
+ * between them, so v < level <=> v <= f <=> v < nextafterf(f, inf); when
+ * f >= level, v < level <=> v < f (a float below f is at most the float
+ * before f, which is below level, f being the nearest).
+ */
+static float float_below(double level)
 {
-	return s->albedo_mask[i] && isfinite(s->lum[i]) && s->lum[i] < *(const double *)level;
+	float f = (float)level;
+
+	return (double)f < level ? nextafterf(f, INFINITY) : f;
+}
+
+/* Counted (in the albedo mask, finite) and below, as 0/1 without a branch. */
+static inline unsigned dark_at(const float *lum, const uint8_t *mask, size_t i, float below)
+{
+	float v = lum[i];
+
+	return (unsigned)(mask[i] != 0) & (unsigned)isfinite(v) & (unsigned)(v < below);
 }
 
 int check_darkness(struct map_state *s, struct error *err)
@@ -20,17 +38,21 @@ int check_darkness(struct map_state *s, struct error *err)
 	double level = rule_get(s->in->rules, P_DARKNESS_LEVEL);
 	double limit = rule_get(s->in->rules, P_DARKNESS_MAX_FRACTION);
 	size_t i, n = (size_t)s->w * (size_t)s->h, dark = 0, counted = 0;
-	int x, y;
-	uint8_t *dark_texels;
+	int x, y, w = s->w;
+	float below;
+	/* locals: the byte stores below may alias any field of s, which would then be reloaded per texel */
+	const float *lum = s->lum;
+	const uint8_t *am = s->albedo_mask;
+	const int *thumb_x = s->thumb_x;
+	uint8_t *dark_texels, *flagged = s->flagged;
 	struct finding *f;
 
 	if (!s->tex.is_color || !s->lum || isnan(level))
 		return 0;
+	below = float_below(level);
 	for (i = 0; i < n; i++) {
-		if (!s->albedo_mask[i] || !isfinite(s->lum[i]))
-			continue;
-		counted++;
-		dark += s->lum[i] < level;	/* is_dark() */
+		counted += (size_t)((am[i] != 0) & (isfinite(lum[i]) != 0));
+		dark += dark_at(lum, am, i, below);
 	}
 	if (!counted)
 		return 0;
@@ -56,15 +78,15 @@ int check_darkness(struct map_state *s, struct error *err)
 	for (y = 0, i = 0; y < s->h; y++) {
 		float *heat = s->heat + (size_t)s->thumb_y[y] * (size_t)s->tw;
 
-		for (x = 0; x < s->w;) {
-			int tx = s->thumb_x[x], run = 0;
+		for (x = 0; x < w;) {
+			int tx = thumb_x[x], run = 0;
 
-			for (; x < s->w && s->thumb_x[x] == tx; x++, i++) {
-				dark_texels[i] = (uint8_t)is_dark(s, i, &level);
-				if (dark_texels[i]) {
-					s->flagged[i] = 1;
-					run++;
-				}
+			for (; x < w && thumb_x[x] == tx; x++, i++) {
+				unsigned d = dark_at(lum, am, i, below);
+
+				dark_texels[i] = (uint8_t)d;
+				flagged[i] |= (uint8_t)d;
+				run += (int)d;
 			}
 			heat[tx] += (float)run;
 		}

@@ -22,6 +22,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include "check/cache.h"
@@ -358,6 +359,31 @@ static int resolve_jobs(struct check_ctx *c, struct error *err)
 }
 
 /* ---- running ---------------------------------------------------------- */
+
+static int named_png(const char *path)
+{
+	size_t n = strlen(path);
+
+	return n > 4 && !strcasecmp(path + n - 4, ".png");
+}
+
+/*
+ * Whether the run will load OpenImageIO: a map or --ao file not named
+ * .png (io/image_png.c reads PNG without it), the HTML report (written
+ * by OpenImageIO) or --cast (renders).  A wrong guess costs only time: a
+ * .png that is no PNG still loads the module when it is read.
+ */
+static int needs_openimageio(const struct check_ctx *c)
+{
+	int i;
+
+	if (c->args->html_path || c->args->cast || (c->args->ao_path && !named_png(c->args->ao_path)))
+		return 1;
+	for (i = 0; i < c->inputs.nfiles; i++)
+		if (!named_png(c->inputs.files[i].path))
+			return 1;
+	return 0;
+}
 
 /* A file's error as an exit status (cli_exit_status: one map for every command). */
 static int exit_for(enum err_code code)
@@ -849,9 +875,8 @@ int cmd_check(int argc, char **argv)
 		return status < 0 ? EXIT_OK : status;
 	}
 	c.args = &args;
-	/* nearly every check reads an image: OpenImageIO loads while the rules, git and the cache are read */
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
-	cli_warm_up(threads);
+	cli_warm_up(threads, 0);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
 	    collect_inputs(&c, &err) || resolve_jobs(&c, &err)) {
 		if (c.staged_loaded)
@@ -859,6 +884,9 @@ int cmd_check(int argc, char **argv)
 		status = cli_fail(&err, 0);
 		goto cleanup;
 	}
+	/* OpenImageIO loads while the cache is read, only when something will need it */
+	if (needs_openimageio(&c))
+		image_io_preload();
 	snprintf(run.rules_source, sizeof(run.rules_source), "%s", c.rules.source);
 	for (i = 0; i < c.rules.nlayers && i < CHECK_RUN_LAYERS_MAX; i++)
 		run.rule_layers[run.nrule_layers++] = c.rules.layers[i].path;

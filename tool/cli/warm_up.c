@@ -8,7 +8,7 @@
 #include "core/build_id.h"
 #include "io/image_io.h"
 
-void cli_warm_up(int threads)
+void cli_warm_up(int threads, int images)
 {
 	int i = 0;
 
@@ -17,5 +17,6 @@ void cli_warm_up(int threads)
 	build_id();
 	#pragma omp parallel num_threads(threads) reduction(+ : i)
 	i++;	/* a region with a body: GCC drops an empty one */
-	image_io_preload();
+	if (images)
+		image_io_preload();
 }
