@@ -17,6 +17,7 @@
 #define OCT_MIN (-24)
 #define OCT_MAX 8
 #define NBINS ((OCT_MAX - OCT_MIN) << SUB_BITS)
+#define NCOPIES 4
 
 /* Bin of a positive value; -1 for 0, negatives and tiny values (the zero bin). */
 static int fine_bin(float v)
@@ -100,30 +101,41 @@ static void limit_region(struct map_state *s, struct finding *f, double threshol
 int check_histogram(struct map_state *s, struct error *err)
 {
 	struct check_measurements *m = &s->out->m;
-	size_t *bins, zero = 0, total = 0, i, n = (size_t)s->w * (size_t)s->h;
+	size_t *slots, *bins, zero, total, i, n = (size_t)s->w * (size_t)s->h;
+	const float *lum = s->lum;
+	const uint8_t *am = s->albedo_mask;
 	double sum = 0, values[6];
 	int b, k;
 
 	if (!s->tex.is_color || !s->lum)
 		return 0;
-	bins = calloc(NBINS, sizeof(*bins));
-	if (!bins)
+	/*
+	 * Without a branch on the texel: slot 0 the zero bin, 1..NBINS the
+	 * bins, NBINS + 1 the texels not counted (outside the albedo mask, or
+	 * not finite).  sum adds 0.0 for those, which leaves a sum that starts
+	 * at +0 unchanged.  Neighbouring texels mostly fall in one bin, and
+	 * each increment would wait for the one before it in memory: texel i
+	 * counts in copy i % NCOPIES, the copies summed after (integers, so
+	 * the same counts).
+	 */
+	slots = calloc((size_t)NCOPIES * (NBINS + 2), sizeof(*slots));
+	if (!slots)
 		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 	for (i = 0; i < n; i++) {
-		float v = s->lum[i];
+		float v = lum[i];
+		int in = (am[i] != 0) & (isfinite(v) != 0);
 
-		if (!s->albedo_mask[i] || !isfinite(v))
-			continue;
-		total++;
-		sum += v;
-		b = fine_bin(v);
-		if (b < 0)
-			zero++;
-		else
-			bins[b]++;
+		slots[(i % NCOPIES) * (NBINS + 2) + (size_t)(in ? fine_bin(v) + 1 : NBINS + 1)]++;
+		sum += in ? (double)v : 0.0;
 	}
+	for (k = 1; k < NCOPIES; k++)
+		for (b = 0; b < NBINS + 2; b++)
+			slots[b] += slots[(size_t)k * (NBINS + 2) + (size_t)b];
+	zero = slots[0];
+	total = n - slots[NBINS + 1];
+	bins = slots + 1;
 	if (total == 0) {
-		free(bins);
+		free(slots);
 		return 0;
 	}
 	m->has_percentiles = 1;
@@ -150,7 +162,7 @@ int check_histogram(struct map_state *s, struct error *err)
 		m->histogram[slot] += (double)bins[b] / (double)total;
 	}
 	m->has_histogram = 1;
-	free(bins);
+	free(slots);
 
 	values[0] = m->p1;
 	values[1] = m->p5;

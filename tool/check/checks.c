@@ -570,6 +570,37 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 }
 
 /*
+ * One row of thumbnail_and_luminance_8bit() for a colour map of 3 or more
+ * channels: the same floats in the same order, from locals the compiler
+ * need not reload after each store (q, count, lum are distinct buffers).
+ */
+static void rgb_row_8bit(const int *restrict thumb_x, int w, float *restrict qrow, size_t *restrict count,
+			 const unsigned char *restrict p, int c, const float tables[4][256], float *restrict lum)
+{
+	const float *r = tables[0], *g = tables[1], *b = tables[2];
+	int x = 0;
+
+	while (x < w) {
+		int tx = thumb_x[x], x0 = x;
+		float *q = qrow + 3 * (size_t)tx;
+		float s0 = q[0], s1 = q[1], s2 = q[2];
+
+		for (; x < w && thumb_x[x] == tx; x++, p += c) {
+			float v0 = r[p[0]], v1 = g[p[1]], v2 = b[p[2]];
+
+			s0 += v0;	/* table floats are finite */
+			s1 += v1;
+			s2 += v2;
+			lum[x] = luminance709(v0, v1, v2);
+		}
+		q[0] = s0;
+		q[1] = s1;
+		q[2] = s2;
+		count[tx] += (size_t)(x - x0);
+	}
+}
+
+/*
  * An 8-bit map without alpha whose decode is a table per channel
  * (texture_decode_tables): its thumbnail and luminance straight from the
  * bytes, so its float image (48 MB for a 2K RGB map, written once and
@@ -596,6 +627,13 @@ static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[
 	for (y = 0; y < s->h; y++) {
 		int ty = s->thumb_y[y];
 
+		if (c >= 3 && s->tex.is_color) {	/* the common case, its tests out of the loop */
+			rgb_row_8bit(s->thumb_x, s->w, image_at(t, 0, ty), count + (size_t)ty * (size_t)s->tw,
+				     p, c, tables, s->lum + i);
+			p += (size_t)s->w * (size_t)c;
+			i += (size_t)s->w;
+			continue;
+		}
 		for (x = 0; x < s->w;) {
 			int tx = s->thumb_x[x], x0 = x;
 			float *q = image_at(t, tx, ty);
@@ -658,9 +696,11 @@ static void count_flagged(struct map_state *s)
 {
 	size_t i, n = (size_t)s->w * (size_t)s->h, flagged = 0, all = 0;
 
-	for (i = 0; i < n; i++) {
-		all += s->flagged[i];
-		flagged += s->flagged[i] && s->mask[i];
+	const uint8_t *fl = s->flagged, *mask = s->mask;
+
+	for (i = 0; i < n; i++) {	/* flagged[] holds 0 or 1 */
+		all += fl[i];
+		flagged += (size_t)(fl[i] & (mask[i] != 0));
 	}
 	s->out->m.flagged_fraction = s->nmask ? (double)flagged / (double)s->nmask : 0;
 	s->out->m.flagged_map_fraction = n ? (double)all / (double)n : 0;
