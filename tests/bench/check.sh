@@ -290,8 +290,11 @@ awk 'NR % 2 == 0' "$W/t/pre-files" >"$W/t/pre-files.2"
 	echo "xargs '$DEC' <'$W/t/pre-files.2' >/dev/null &"
 	echo 'wait'
 } >"$W/t/decode2.sh"
+# the same through the reader the tool uses for PNG (libpng directly, no OpenImageIO)
+sed "s|'$DEC'|'$DEC' --png|" "$W/t/decode2.sh" >"$W/t/decode2png.sh"
 : >"$W/t/pre-first.runs"
 : >"$W/t/pre-dec2.runs"
+: >"$W/t/pre-dec2png.runs"
 : >"$W/t/pre-one.runs"
 : >"$W/t/pre-cached.runs"
 r=0
@@ -300,6 +303,8 @@ while [ $r -lt "$PRE_REPEAT" ]; do
 	# in turns: the decode, the first run (an empty cache), one map changed, nothing changed
 	bench_time "$W/t/pre-dec2" sh "$W/t/decode2.sh"
 	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-dec2.time" >>"$W/t/pre-dec2.runs"
+	bench_time "$W/t/pre-dec2png" sh "$W/t/decode2png.sh"
+	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-dec2png.time" >>"$W/t/pre-dec2png.runs"
 	rm -rf "$R/.git/lightable"
 	chk_time "$W/t/pre-first" env -C "$R" "$LT" check --staged
 	awk '{ print $1, $2 + $3, $4 }' "$W/t/pre-first.time" >>"$W/t/pre-first.runs"
@@ -323,7 +328,7 @@ pre_checked=$(grep -c '' "$W/t/pre-first.out" || true)
 pre_summary=$(tail -n 1 "$W/t/pre-first.out")
 bench_cmd "# pre-commit: a git repository with textures/bottle_NN_diffuse.png, NN = 01..$PRE_N:"
 bench_cmd "oiiotool $BOTTLE_SHOWN --mulc 0.80+0.008*NN [--flop for even NN] -o textures/bottle_NN_diffuse.png; git add textures"
-bench_cmd "ls textures/*.png | awk 'NR % 2 == 1' | xargs build/bench/decode_only & ls textures/*.png | awk 'NR % 2 == 0' | xargs build/bench/decode_only & wait    # the baseline"
+bench_cmd "ls textures/*.png | awk 'NR % 2 == 1' | xargs build/bench/decode_only & ls textures/*.png | awk 'NR % 2 == 0' | xargs build/bench/decode_only & wait    # the baseline (OpenImageIO); the same with 'decode_only --png': libpng directly"
 bench_cmd "rm -rf .git/lightable; /usr/bin/time build/lightable check --staged    # the first run"
 bench_cmd "oiiotool textures/bottle_01_diffuse.png --mulc 1.00R -o textures/bottle_01_diffuse.png; git add textures; /usr/bin/time build/lightable check --staged    # one map changed; then once more: nothing changed"
 bench_cmd "/usr/bin/time build/lightable check --no-cache textures/*.png; /usr/bin/time build/lightable check --staged --no-cache --threads 1"
@@ -476,7 +481,8 @@ mem_kb=$(tail -n 1 "$W/t/mem-chk.time" | cut -d' ' -f4)
 	echo
 	echo "| run | wall s | CPU s | max RSS |"
 	echo "|---|---:|---:|---:|"
-	echo "| decode only, 8-bit, 2 processes | $(median "$W/t/pre-dec2.runs" 1) | $(median "$W/t/pre-dec2.runs" 2) | |"
+	echo "| decode only, 8-bit, 2 processes (OpenImageIO: the baseline) | $(median "$W/t/pre-dec2.runs" 1) | $(median "$W/t/pre-dec2.runs" 2) | |"
+	echo "| decode only, 8-bit, 2 processes, libpng directly (\`decode_only --png\`: the tool's PNG reader) | $(median "$W/t/pre-dec2png.runs" 1) | $(median "$W/t/pre-dec2png.runs" 2) | |"
 	echo "| \`check --staged\`, first run (empty cache) | **$(median "$W/t/pre-first.runs" 1)** | $(median "$W/t/pre-first.runs" 2) | $(mib "$(median "$W/t/pre-first.runs" 3)") MiB |"
 	echo "| first run / decode | **${pre_ratio}x** | $(awk -v a="$(median "$W/t/pre-first.runs" 2)" -v b="$(median "$W/t/pre-dec2.runs" 2)" 'BEGIN { printf "%.2fx", a / b }') | |"
 	echo "| \`check --staged\`, one map changed and staged again | **$(median "$W/t/pre-one.runs" 1)** | $(median "$W/t/pre-one.runs" 2) | $(mib "$(median "$W/t/pre-one.runs" 3)") MiB |"
