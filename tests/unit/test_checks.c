@@ -310,11 +310,37 @@ static void test_unchecked(void)
 	image_release(&img);
 }
 
+/*
+ * check_count_nonzero against a plain loop, for every length 0..40 (the
+ * 8-byte words and the tail) and every start 0..7, on bytes that try its
+ * carries: 0, 1, 0x7f, 0x80, 0x81, 0xfe, 0xff and a run of all of them.
+ */
+static void test_count_nonzero(void)
+{
+	static const uint8_t values[] = { 0, 1, 0x7f, 0x80, 0x81, 0xfe, 0xff, 0, 0, 0x40, 0x01, 0 };
+	uint8_t buf[64];
+	size_t i, n, start, want;
+	int bad = 0;
+
+	for (i = 0; i < sizeof(buf); i++)
+		buf[i] = values[(i * 5 + i / 12) % sizeof(values)];	/* 5 and 12 coprime: every value, in changing orders */
+	for (start = 0; start < 8; start++) {
+		for (n = 0; n <= 40; n++) {
+			for (i = 0, want = 0; i < n; i++)
+				want += buf[start + i] != 0;
+			bad += check_count_nonzero(buf + start, n) != want;
+		}
+	}
+	memset(buf, 0xff, sizeof(buf));
+	CHECK(check_count_nonzero(buf, sizeof(buf)) == sizeof(buf));
+	CHECK(bad == 0);
+}
+
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = {
 		T(test_ramp_percentiles), T(test_talk_values), T(test_alpha_mask), T(test_normal_map),
-		T(test_nonfinite), T(test_dense_regions), T(test_unchecked),
+		T(test_nonfinite), T(test_dense_regions), T(test_unchecked), T(test_count_nonzero),
 	};
 	struct error err = ERROR_INIT;
 	const char *root = getenv("LIGHTABLE_ROOT");

@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 #include "check/checks.h"
 
 /*
@@ -97,7 +98,15 @@ int check_darkness(struct map_state *s, struct error *err)
 		rc = err->code ? -1 : 0;
 		goto done;
 	}
-	for (i = 0; i < n; i++)
+	for (i = 0; i + 8 <= n; i += 8) {	/* 8 bytes at a time: an OR is bytewise */
+		uint64_t a, b;
+
+		memcpy(&a, flagged + i, 8);
+		memcpy(&b, dark_texels + i, 8);
+		a |= b;
+		memcpy(flagged + i, &a, 8);
+	}
+	for (; i < n; i++)
 		flagged[i] |= dark_texels[i];
 	for (y = 0; y < s->h; y++) {
 		float *heat = s->heat + (size_t)s->thumb_y[y] * (size_t)tw;

@@ -125,13 +125,13 @@ static int compare_regions(const void *a, const void *b)
 static size_t counted_in(const struct map_state *s, int x0, int y0, int x1, int y1)
 {
 	size_t counted = 0;
-	int x, y;
+	int y;
 
 	for (y = y0; y <= y1; y++) {
 		const uint8_t *row = s->mask + (size_t)y * (size_t)s->w;
 
-		for (x = x0; x <= x1; x++)
-			counted += row[x] != 0;
+		if (x1 >= x0)
+			counted += check_count_nonzero(row + x0, (size_t)(x1 - x0 + 1));
 	}
 	return counted;
 }
@@ -189,12 +189,9 @@ void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t 
 		/* a row of a cell at a time, its counts in registers, not one store per texel */
 		for (cx = 0; cx < gw; cx++) {
 			int x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w, first = -1, last = -1;
-			size_t counted = 0, nmarked = 0;
+			size_t counted = check_count_nonzero(mrow + x0, (size_t)(xend - x0));
+			size_t nmarked = check_count_nonzero(hrow + x0, (size_t)(xend - x0));
 
-			for (x = x0; x < xend; x++) {
-				counted += mrow[x] != 0;
-				nmarked += hrow[x] != 0;
-			}
 			for (x = x0; nmarked && x < xend && first < 0; x++)
 				if (hrow[x])
 					first = x;

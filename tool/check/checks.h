@@ -20,6 +20,7 @@
 
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 #include "check/report.h"
 #include "core/error.h"
 #include "core/image.h"
@@ -129,6 +130,30 @@ static inline void check_heat(struct map_state *s, int x, int y, float weight)
 		s->flagged[(size_t)y * (size_t)s->w + (size_t)x] = 1;
 	s->heat[(size_t)s->thumb_y[y] * (size_t)s->tw + (size_t)s->thumb_x[x]] += weight;
 }
+/*
+ * How many of the n bytes at p are not 0, 8 at a time: for a byte b,
+ * ((b & 0x7f) + 0x7f) | b has its top bit set exactly when b != 0 (the
+ * sum carries into bit 7 for any low bits, b's own bit 7 covers the
+ * rest; no carry leaves a byte, 0x7f + 0x7f < 0x100); those bits moved to
+ * bit 0 and multiplied by 0x0101010101010101 add up in the top byte.
+ */
+static inline size_t check_count_nonzero(const uint8_t *p, size_t n)
+{
+	const uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL, ones = 0x0101010101010101ULL;
+	size_t i = 0, count = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		uint64_t v;
+
+		memcpy(&v, p + i, 8);
+		v = (((v & low7) + low7) | v) >> 7 & ones;
+		count += (size_t)((v * ones) >> 56);
+	}
+	for (; i < n; i++)
+		count += p[i] != 0;
+	return count;
+}
+
 /* A bounding box grown texel by texel; empty when x0 > x1. */
 struct bbox { int x0, y0, x1, y1; };
 static inline void bbox_init(struct bbox *b) { b->x0 = b->y0 = 1 << 30; b->x1 = b->y1 = -1; }
