@@ -311,7 +311,7 @@ static void test_unchecked(void)
 }
 
 /*
- * check_count_nonzero against a plain loop, for every length 0..40 (the
+ * check_count_nonzero and check_count_nonzero_both against plain loops, for every length 0..40 (the
  * 8-byte words and the tail) and every start 0..7, on bytes that try its
  * carries: 0, 1, 0x7f, 0x80, 0x81, 0xfe, 0xff and a run of all of them.
  */
@@ -329,6 +329,9 @@ static void test_count_nonzero(void)
 			for (i = 0, want = 0; i < n; i++)
 				want += buf[start + i] != 0;
 			bad += check_count_nonzero(buf + start, n) != want;
+			for (i = 0, want = 0; i < n; i++)	/* against the same bytes 3 further on */
+				want += buf[start + i] && buf[start + 3 + i];
+			bad += check_count_nonzero_both(buf + start, buf + start + 3, n) != want;
 		}
 	}
 	memset(buf, 0xff, sizeof(buf));

@@ -691,14 +691,11 @@ static int make_heatmap(struct map_state *s, struct error *err)
 /* The share of the texels that matter that some finding marked (the HTML report's "where it fails"). */
 static void count_flagged(struct map_state *s)
 {
-	size_t i, n = (size_t)s->w * (size_t)s->h, flagged = 0, all = 0;
+	size_t n = (size_t)s->w * (size_t)s->h, flagged, all;
 
-	const uint8_t *fl = s->flagged, *mask = s->mask;
-
-	for (i = 0; i < n; i++) {	/* flagged[] holds 0 or 1 */
-		all += fl[i];
-		flagged += (size_t)(fl[i] & (mask[i] != 0));
-	}
+	/* flagged[] holds 0 or 1 (check_heat, check_darkness): its sum is its count of non-zero bytes */
+	all = check_count_nonzero(s->flagged, n);
+	flagged = check_count_nonzero_both(s->flagged, s->mask, n);
 	s->out->m.flagged_fraction = s->nmask ? (double)flagged / (double)s->nmask : 0;
 	s->out->m.flagged_map_fraction = n ? (double)all / (double)n : 0;
 }

@@ -131,26 +131,55 @@ static inline void check_heat(struct map_state *s, int x, int y, float weight)
 	s->heat[(size_t)s->thumb_y[y] * (size_t)s->tw + (size_t)s->thumb_x[x]] += weight;
 }
 /*
- * How many of the n bytes at p are not 0, 8 at a time: for a byte b,
+ * Counting bytes that are not 0, 8 at a time.  For a byte b,
  * ((b & 0x7f) + 0x7f) | b has its top bit set exactly when b != 0 (the
  * sum carries into bit 7 for any low bits, b's own bit 7 covers the
- * rest; no carry leaves a byte, 0x7f + 0x7f < 0x100); those bits moved to
- * bit 0 and multiplied by 0x0101010101010101 add up in the top byte.
+ * rest; no carry leaves a byte, 0x7f + 0x7f < 0x100): check_nonzero8
+ * gives 0x80 in each byte of v that is not 0.  Those bits moved to bit 0
+ * and multiplied by 0x0101010101010101 add up in the top byte.
  */
+static inline uint64_t check_nonzero8(uint64_t v)
+{
+	const uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL;
+
+	return (((v & low7) + low7) | v) & ~low7;
+}
+
+static inline size_t check_count8(uint64_t high_bits)
+{
+	return (size_t)(((high_bits >> 7) * 0x0101010101010101ULL) >> 56);
+}
+
+/* How many of the n bytes at p are not 0. */
 static inline size_t check_count_nonzero(const uint8_t *p, size_t n)
 {
-	const uint64_t low7 = 0x7f7f7f7f7f7f7f7fULL, ones = 0x0101010101010101ULL;
 	size_t i = 0, count = 0;
 
 	for (; i + 8 <= n; i += 8) {
 		uint64_t v;
 
 		memcpy(&v, p + i, 8);
-		v = (((v & low7) + low7) | v) >> 7 & ones;
-		count += (size_t)((v * ones) >> 56);
+		count += check_count8(check_nonzero8(v));
 	}
 	for (; i < n; i++)
 		count += p[i] != 0;
+	return count;
+}
+
+/* How many i < n have both a[i] and b[i] not 0. */
+static inline size_t check_count_nonzero_both(const uint8_t *a, const uint8_t *b, size_t n)
+{
+	size_t i = 0, count = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		uint64_t u, v;
+
+		memcpy(&u, a + i, 8);
+		memcpy(&v, b + i, 8);
+		count += check_count8(check_nonzero8(u) & check_nonzero8(v));
+	}
+	for (; i < n; i++)
+		count += (a[i] != 0) & (b[i] != 0);
 	return count;
 }
 
