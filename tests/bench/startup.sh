@@ -64,6 +64,7 @@ while [ $r -lt "$REPEAT" ]; do
 	done
 	/usr/bin/time -f '%e %U %S %M %R' -a -o "$W/module-version.runs" "$LT" --version >/dev/null
 	/usr/bin/time -f '%e %U %S %M %R' -a -o "$W/module-decode.runs" "$DEC" "$W/tiny.png" >/dev/null
+	/usr/bin/time -f '%e %U %S %M %R' -a -o "$W/module-png.runs" "$DEC" --png "$W/tiny.png" >/dev/null
 done
 med() { sort -g | awk '{ a[NR] = $1 } END { print a[int((NR + 1) / 2)] }'; }
 wall() { awk '{ print $1 }' "$1" | med; }
@@ -120,7 +121,8 @@ sec_load1=$(cut -d' ' -f1-3 /proc/loadavg)
 	row "linked: \`-Wl,-z,now\`" "$W/linked-now.runs" "$(nlibs "$W/linked-now")"
 	row "linked: \`-Wl,-z,lazy\`" "$W/linked-lazy.runs" "$(nlibs "$W/linked-lazy")"
 	row "**lightable: \`--version\`** (OpenImageIO not loaded)" "$W/module-version.runs" "$(nlibs "$LT")"
-	row "lightable's first image read: \`decode_only tiny.png\`" "$W/module-decode.runs" "$(nlibs "$LT") + $(nlibs "$(dirname "$LT")/lightable-oiio.so")"
+	row "lightable's first image read through OpenImageIO: \`decode_only tiny.png\`" "$W/module-decode.runs" "$(nlibs "$LT") + $(nlibs "$(dirname "$LT")/lightable-oiio.so")"
+	row "the same PNG through libpng directly, as \`check\` reads it: \`decode_only --png tiny.png\`" "$W/module-png.runs" "$(nlibs "$LT")"
 	echo
 	echo "A start that loads OpenImageIO makes $nreloc symbol relocations (LD_DEBUG=statistics;"
 	echo "$nreloc_new without it), most of them in the libraries OpenImageIO was built with; of"
@@ -132,8 +134,9 @@ sec_load1=$(cut -d' ' -f1-3 /proc/loadavg)
 	echo "only defers the executable's own). \`--hash-style=gnu\` is the toolchain's default, and"
 	echo "prelinking is not something Debian supports. What helps is not loading the libraries at"
 	echo "all when no image is read: \`--version\`, \`help\`, \`hook install\` and a pre-commit whose"
-	echo "maps are all cached never load OpenImageIO, and \`check\` starts loading it on its"
-	echo "second core while it reads the rules, git and the cache."
+	echo "maps are all cached never load OpenImageIO; PNG files are read by libpng directly"
+	echo "(tool/io/image_png.c), so a check of PNG maps never loads it either, and \`check\` starts"
+	echo "loading it on its second core, while it reads the cache, only when a map is in another format."
 	echo
 	if [ "$have_perf" = 1 ]; then
 		echo "Where a start with OpenImageIO goes (\`perf record\` of the linked \`--version\`, share of samples):"
@@ -147,7 +150,7 @@ sec_load1=$(cut -d' ' -f1-3 /proc/loadavg)
 	echo
 	echo '```'
 	echo "c++ [-Wl,-O1 -Wl,--as-needed | -Wl,-z,now | -Wl,-z,lazy] -o linked build/obj/tool/*/*.o -Wl,--no-as-needed \$(pkg-config --libs OpenImageIO) -Wl,--as-needed ...    # lightable's objects, OpenImageIO at start"
-	echo "/usr/bin/time ./linked --version; /usr/bin/time build/lightable --version; /usr/bin/time build/bench/decode_only tiny.png"
+	echo "/usr/bin/time ./linked --version; /usr/bin/time build/lightable --version; /usr/bin/time build/bench/decode_only tiny.png; /usr/bin/time build/bench/decode_only --png tiny.png"
 	echo "LD_DEBUG=statistics ./linked --version; LD_DEBUG=bindings ./linked --version; perf record -F 20000 -- ./linked --version"
 	echo '```'
 } >"$FRAG"

@@ -7,8 +7,9 @@
  * (docs/benchmarks.md, "Start-up").  So io/image_oiio.cpp is linked into
  * its own shared object, lightable-oiio.so, and the executable reaches it
  * through this table: io/image_io_load.c loads the module the first time
- * an image_*() call needs it, and a run that decodes no image never
- * loads OpenImageIO at all.
+ * an image_*() call needs it, and a run that decodes no image, or only
+ * PNG files (read by io/image_png.c without it), never loads OpenImageIO
+ * at all.
  *
  * The module exports one symbol, IMAGE_IO_PLUGIN_ENTRY, returning the
  * table; its own calls bind inside it (-Bsymbolic), so they never reach
