@@ -1,5 +1,5 @@
 /*
- * test_mesh_io.c - mesh loading through OpenMesh (io/mesh_io.h): per-corner
+ * test_mesh_io.c - mesh loading (io/mesh_io.h): per-corner
  * UVs and normals, welding, fan triangulation, materials by usemtl name,
  * topology facts, every refused input, and the real meshes in ../shared.
  * Small inputs are written into ./test_mesh_io.d (the test runs in a

@@ -10,9 +10,16 @@
 { "weld.obj", 4, 4, 0x547652ae76066b33ull, 0x2476ba0d1bd515f1ull,
 	0x5ca564ff95b5de5eull, 0x0000000000000000ull, 0xb7a9398b1bcfa4e3ull,
 	{ 5, 2, 3, 0, 1, 1, 1 } },
+/*
+ * degen.obj: OpenMesh refused its last triangle (4 3 0), which closes
+ * (3 4 0) into a two-sided pillow, with "patch re-linking failed" (the
+ * order of the two fans at vertex 0); every edge there has two faces
+ * running it opposite ways, so the triangle can be linked: unlinked 0, not
+ * OpenMesh's 1 (core/mesh_topology.c does not replay that refusal).
+ */
 { "degen.obj", 5, 4, 0xf92b6deb27095620ull, 0x5a0860e444e05530ull,
 	0x0000000000000000ull, 0x1833bb5117ef8755ull, 0xb7a9398b1bcfa4e3ull,
-	{ 4, 3, 0, 0, 2, 0, 1 } },
+	{ 4, 3, 0, 0, 2, 0, 0 } },
 { "cube.obj", 8, 12, 0x29808945dcf523e3ull, 0x2ec3501ab3e3e823ull,
 	0xa8231c6c24107d83ull, 0x0000000000000000ull, 0x3bd486171a412c43ull,
 	{ 6, 0, 0, 11, 0, 0, 0 } },

@@ -40,7 +40,7 @@ struct mesh_material {
 	size_t ntris;			/* triangles that use it */
 };
 
-/* Facts about the connectivity, computed by the loader from half-edges. */
+/* Facts about the connectivity, computed by the loader (core/mesh_topology.c). */
 struct mesh_topology {
 	size_t source_faces;		/* faces in the file, before triangulation */
 	size_t boundary_edges;		/* edges with one face: open borders */
@@ -48,8 +48,9 @@ struct mesh_topology {
 	size_t uv_seam_edges;		/* interior edges whose two sides' UVs differ */
 	size_t degenerate_faces;	/* zero-area triangles in world space (kept in tris) */
 	size_t skipped_faces;		/* faces the file had that could not be kept (reason in loader) */
-	size_t unlinked_faces;		/* triangles kept in tris that OpenMesh's half-edge mesh refused
-				   (non-manifold edge or vertex) */
+	size_t unlinked_faces;		/* triangles kept in tris that a half-edge mesh could not link
+				   (a directed edge or a closed vertex fan already taken;
+				   core/mesh_topology.c) */
 };
 
 struct mesh {

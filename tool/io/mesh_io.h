@@ -1,9 +1,11 @@
 /*
- * mesh_io.h - meshes through OpenMesh (io/mesh_openmesh.cpp).
+ * mesh_io.h - meshes from files (io/mesh_io.c).
  *
- * Reads OBJ (per-corner UVs and normals, MTL materials by usemtl name), PLY,
- * OFF, STL and OM; triangulates polygons (fan, as OpenMesh does); fills
- * struct mesh and its topology facts from OpenMesh's half-edges.
+ * Reads OBJ in C (io/obj.c: per-corner UVs and normals, MTL materials by
+ * usemtl name), and PLY, OFF, STL and OM through OpenMesh
+ * (io/mesh_openmesh.cpp); triangulates polygons (fan, as OpenMesh does) and
+ * fills struct mesh and its topology facts (io/mesh_build.c,
+ * core/mesh_topology.c).
  * Refuses, with the file named: unreadable files, files with no faces,
  * non-finite positions or UVs, face indices out of range.  A mesh without
  * UVs loads (corner_uvs == NULL); callers that need UVs say so.
