@@ -17,6 +17,7 @@
 #include "scene/uv_overlap.h"
 #include "cli/commands.h"
 #include "cli/options.h"
+#include "cli/warm_up.h"
 #include "core/clock.h"
 #include "core/fsutil.h"
 #include "io/image_io.h"
@@ -382,6 +383,24 @@ static int probe_outputs(const struct bake_args *a, const char *out_tmp, const c
 	return ret;
 }
 
+/* probe_outputs() as ao_options.before_trace: after the raster, before the first ray. */
+struct probe_ctx {
+	const struct bake_args *a;
+	const char *out_tmp, *bent_tmp;
+	int failed;		/* the probe failed: an output error, not the mesh's */
+	double seconds;		/* spent in it, with what was left of the module's loading */
+};
+
+static int probe_before_trace(void *ctx, struct error *err)
+{
+	struct probe_ctx *p = ctx;
+	double t0 = clock_age_seconds();
+
+	p->failed = probe_outputs(p->a, p->out_tmp, p->bent_tmp, err) != 0;
+	p->seconds = clock_age_seconds() - t0;
+	return p->failed ? -1 : 0;
+}
+
 /* Writes every output to its claimed temporary, then renames them all into place. */
 static int write_outputs(const struct bake_args *a, const struct ao_result *res,
 			 struct image_write_options *wopt, const char *out_tmp,
@@ -436,6 +455,7 @@ static int bake_ao_main(int argc, char **argv)
 	struct image_write_options wopt;
 	uint8_t *sel = NULL;
 	double diag, t_start, t_load, t_claim, t_write;
+	struct probe_ctx probe = { 0 };
 	int rc, nmeta = 0, status = EXIT_OK;
 
 	memset(&m, 0, sizeof(m));
@@ -444,7 +464,13 @@ static int bake_ao_main(int argc, char **argv)
 	if (rc || a.help_shown)
 		return rc;
 
-	t_start = clock_age_seconds();
+	/*
+	 * OpenImageIO's module loads on another thread while the mesh loads
+	 * (io/image_io.h); probe_outputs below, the first image call, waits for
+	 * it, so the outputs are still claimed before the bake.
+	 */
+	cli_warm_up(a.ao.threads);
+	t_start = clock_age_seconds();	/* start-up: with the worker threads' start */
 	if (mesh_read(a.mesh_path, &m, &err))
 		return cli_fail(&err, EXIT_INPUT);
 	t_load = clock_age_seconds() - t_start;
@@ -458,19 +484,16 @@ static int bake_ao_main(int argc, char **argv)
 		status = cli_fail(&err, EXIT_INPUT);
 		goto cleanup;
 	}
-	/* Claim the outputs now: an unwritable path fails before the bake, not after. */
+	/*
+	 * Claim the outputs now: an unwritable path fails before the bake, not
+	 * after.  Whether the format holds the type is probed after the raster,
+	 * before the first ray (probe_before_trace), once the module is loaded.
+	 */
 	if (fs_temp_sibling(a.out_path, out_tmp, sizeof(out_tmp), &err) ||
 	    (a.bent_path && fs_temp_sibling(a.bent_path, bent_tmp, sizeof(bent_tmp), &err))) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}
-	t_claim = clock_age_seconds();
-	if (probe_outputs(&a, out_tmp, bent_tmp, &err)) {
-		status = cli_fail(&err, EXIT_OUTPUT);
-		goto cleanup;
-	}
-	t_claim = clock_age_seconds() - t_claim;	/* with the OpenImageIO module's loading (io/image_io.h) */
-
 	diag = mesh_diagonal(&m);
 	a.ao.distance = a.distance_percent ? a.distance * 0.01 * diag : a.distance;
 	a.ao.tri_selected = sel;
@@ -481,10 +504,16 @@ static int bake_ao_main(int argc, char **argv)
 		a.ao.progress = show_progress;
 		a.ao.progress_ctx = &prog;
 	}
+	probe.a = &a;
+	probe.out_tmp = out_tmp;
+	probe.bent_tmp = bent_tmp;
+	a.ao.before_trace = probe_before_trace;
+	a.ao.before_trace_ctx = &probe;
 	if (ao_bake(&m, &a.ao, &res, &err)) {
-		status = cli_fail(&err, EXIT_INPUT);
+		status = cli_fail(&err, probe.failed ? EXIT_OUTPUT : EXIT_INPUT);
 		goto cleanup;
 	}
+	t_claim = probe.seconds;
 	if (res.stats.overlap_skipped)
 		cli_warning("'%s': overlapping UV islands not searched for at %dx%d (more than 2^32 sample points)",
 			    a.mesh_path, a.ao.width, a.ao.height);

@@ -78,16 +78,31 @@ static double nearest_point(const struct uv_triangle *t, double px, double py, d
 	return best;
 }
 
-/* Does the triangle intersect the square [x0, x0+1] x [y0, y0+1]? */
-static int touches_square(const struct uv_triangle *t, double x0, double y0)
+/* A triangle's UV bounds in texels, found once (touches_square runs per texel). */
+struct uv_bounds {
+	double minx, maxx, miny, maxy;
+};
+
+static double min3(double a, double b, double c)
 {
-	double minx = fmin(t->x[0], fmin(t->x[1], t->x[2]));
-	double maxx = fmax(t->x[0], fmax(t->x[1], t->x[2]));
-	double miny = fmin(t->y[0], fmin(t->y[1], t->y[2]));
-	double maxy = fmax(t->y[0], fmax(t->y[1], t->y[2]));
+	double m = a < b ? a : b;
+
+	return m < c ? m : c;
+}
+
+static double max3(double a, double b, double c)
+{
+	double m = a > b ? a : b;
+
+	return m > c ? m : c;
+}
+
+/* Does the triangle (bounds bb) intersect the square [x0, x0+1] x [y0, y0+1]? */
+static int touches_square(const struct uv_triangle *t, const struct uv_bounds *bb, double x0, double y0)
+{
 	int k;
 
-	if (maxx < x0 || minx > x0 + 1.0 || maxy < y0 || miny > y0 + 1.0)
+	if (bb->maxx < x0 || bb->minx > x0 + 1.0 || bb->maxy < y0 || bb->miny > y0 + 1.0)
 		return 0;
 	for (k = 0; k < 3; k++) {
 		int n = (k + 1) % 3;
@@ -150,14 +165,19 @@ static int raster_band(const struct mesh *m, const struct uv_triangle_bands *ban
 		size_t t = bands->tris[k];
 		int32_t mat = m->tri_material ? m->tri_material[t] : MESH_NO_MATERIAL;
 		struct uv_triangle tr;
+		struct uv_bounds bb;
 		int tx0, tx1, ty0, ty1;
 
 		uv_triangle_setup(m, t, w, h, &tr);
 		uv_triangle_texel_box(&tr, w, h, &tx0, &tx1, &ty0, &ty1);
+		bb.minx = min3(tr.x[0], tr.x[1], tr.x[2]);
+		bb.maxx = max3(tr.x[0], tr.x[1], tr.x[2]);
+		bb.miny = min3(tr.y[0], tr.y[1], tr.y[2]);
+		bb.maxy = max3(tr.y[0], tr.y[1], tr.y[2]);
 		ty0 = ty0 > y0 ? ty0 : y0;
 		ty1 = ty1 < y1 - 1 ? ty1 : y1 - 1;
 		for (y = ty0; y <= ty1; y++) {
-			double xa, xb;
+			double xa, xb, ca, cb;
 			int xs, xe;
 
 			/* the row's extent, a texel wider each side: touches_square decides */
@@ -166,11 +186,22 @@ static int raster_band(const struct mesh *m, const struct uv_triangle_bands *ban
 				continue;
 			xs = xa - 1.0 > tx0 ? (int)floor(xa) - 1 : tx0;
 			xe = xb + 1.0 < tx1 ? (int)floor(xb) + 1 : tx1;
+			/*
+			 * A texel whose centre lies inside the triangle's extent on
+			 * the centre line (by more than the rounding of that
+			 * extent, 1e-6 texel) touches it: its centre is inside, so
+			 * the box test passes and every edge has a corner at or
+			 * above 0 by half the edge function's gradient.  Its
+			 * touches_square would say 1; it is skipped there.
+			 */
+			uv_triangle_strip_extent(&tr, y + 0.5, y + 0.5, &ca, &cb);
+			ca += 1e-6;
+			cb -= 1e-6;
 			for (x = xs; x <= xe; x++) {
 				int row = h - 1 - y;	/* image row: row 0 on top */
 				int sx, sy;
 
-				if (!touches_square(&tr, x, y))
+				if (!(x + 0.5 > ca && x + 0.5 < cb) && !touches_square(&tr, &bb, x, y))
 					continue;
 				for (sy = 0; sy < ss; sy++) {
 					for (sx = 0; sx < ss; sx++) {
