@@ -101,7 +101,6 @@ void mesh_triangle_frames(const struct mesh *m, const float *tri_normals,
 /* A corner's weld key: the bits of its position, normal and UV. */
 struct weld_key {
 	uint32_t bits[8];
-	uint32_t corner;
 };
 
 /* A triangle's use of a welded edge, lo < hi the representatives. */
@@ -151,28 +150,31 @@ static uint32_t key_bits(float f)
 	return u;
 }
 
-static int weld_cmp(const void *a, const void *b)
+/*
+ * Sorts edge uses by (lo, hi), keeping the order of equal ones: they are
+ * made in (tri, side) order, so this is the order of (lo, hi, tri, side)
+ * that the reference's sort gives.  An LSD radix sort, 8 bits a pass, hi's
+ * digits first, up to the highest digit max_vertex has.  tmp holds n uses.
+ */
+static void sort_edges(struct edge_use *e, struct edge_use *tmp, size_t n, uint32_t max_vertex)
 {
-	const struct weld_key *x = a, *y = b;
-	int k;
+	size_t count[257], i;
+	int digits = 1, pass;
 
-	for (k = 0; k < 8; k++)
-		if (x->bits[k] != y->bits[k])
-			return x->bits[k] < y->bits[k] ? -1 : 1;
-	return (x->corner > y->corner) - (x->corner < y->corner);
-}
+	while (digits < 4 && max_vertex >> (8 * digits))
+		digits++;
+	for (pass = 0; pass < 2 * digits; pass++) {
+		int sh = 8 * (pass % digits), lo = pass >= digits;
 
-static int edge_cmp(const void *a, const void *b)
-{
-	const struct edge_use *x = a, *y = b;
-
-	if (x->lo != y->lo)
-		return x->lo < y->lo ? -1 : 1;
-	if (x->hi != y->hi)
-		return x->hi < y->hi ? -1 : 1;
-	if (x->tri != y->tri)
-		return x->tri < y->tri ? -1 : 1;
-	return (x->side > y->side) - (x->side < y->side);
+		memset(count, 0, sizeof(count));
+		for (i = 0; i < n; i++)
+			count[((lo ? e[i].lo : e[i].hi) >> sh & 0xff) + 1]++;
+		for (i = 1; i <= 256; i++)
+			count[i] += count[i - 1];
+		for (i = 0; i < n; i++)
+			tmp[count[(lo ? e[i].lo : e[i].hi) >> sh & 0xff]++] = e[i];
+		memcpy(e, tmp, n * sizeof(*e));
+	}
 }
 
 static struct vec3 corner_position(const struct mikk *k, size_t corner)
@@ -199,11 +201,30 @@ static struct vec3 project(struct vec3 n, struct vec3 v)
 	return len != 0.0f ? v3_scale(p, 1.0f / len) : p;
 }
 
-/* Step 1: rep[c] = the first corner bit-identical to c in position, normal and UV. */
-static void weld(struct mikk *k, struct weld_key *keys)
+/* FNV-1a over a key's eight words (the weld table's hash; any good hash would do). */
+static uint64_t weld_hash(const uint32_t bits[8])
+{
+	uint64_t h = 1469598103934665603ull;
+	int j;
+
+	for (j = 0; j < 8; j++)
+		h = (h ^ bits[j]) * 1099511628211ull;
+	return h;
+}
+
+/*
+ * Step 1: rep[c] = the first corner bit-identical to c in position, normal
+ * and UV.  Corners are taken in order into an open-addressing table of
+ * representatives (at most half full), so the first corner of each key is
+ * its representative, as a sort by (key, corner) finds it, in linear time
+ * (glibc's qsort moved the 36-byte keys n log n times: most of the
+ * tangents' cost on a 115k-triangle mesh).  table: 2 * cap entries, cap a
+ * power of two >= 3 * ntris.
+ */
+static void weld(struct mikk *k, struct weld_key *keys, uint32_t *table, size_t cap)
 {
 	const struct mesh *m = k->m;
-	size_t nc = 3 * k->ntris, c, run;
+	size_t nc = 3 * k->ntris, c, mask = 2 * cap - 1;
 	int j;
 
 	for (c = 0; c < nc; c++) {
@@ -214,13 +235,17 @@ static void weld(struct mikk *k, struct weld_key *keys)
 		}
 		keys[c].bits[6] = key_bits(m->corner_uvs[2 * c]);
 		keys[c].bits[7] = key_bits(m->corner_uvs[2 * c + 1]);
-		keys[c].corner = (uint32_t)c;
 	}
-	qsort(keys, nc, sizeof(*keys), weld_cmp);
-	for (run = 0, c = 0; c < nc; c++) {
-		if (memcmp(keys[c].bits, keys[run].bits, sizeof(keys[c].bits)))
-			run = c;
-		k->rep[keys[c].corner] = keys[run].corner;
+	memset(table, 0xff, 2 * cap * sizeof(*table));
+	for (c = 0; c < nc; c++) {
+		size_t slot = (size_t)weld_hash(keys[c].bits) & mask;
+
+		while (table[slot] != UINT32_MAX &&
+		       memcmp(keys[table[slot]].bits, keys[c].bits, sizeof(keys[c].bits)))
+			slot = (slot + 1) & mask;
+		if (table[slot] == UINT32_MAX)
+			table[slot] = (uint32_t)c;
+		k->rep[c] = table[slot];
 	}
 }
 
@@ -284,7 +309,7 @@ static void link_neighbors(struct mikk *k, struct edge_use *edges)
 			n++;
 		}
 	}
-	qsort(edges, n, sizeof(*edges), edge_cmp);
+	sort_edges(edges, edges + 3 * k->ntris, n, (uint32_t)(3 * k->ntris - 1));
 	for (i = 0; i < n; i++) {
 		const struct edge_use *a = &edges[i];
 		struct mikk_tri *ta = &k->tris[a->tri];
@@ -461,6 +486,8 @@ int mesh_corner_tangents(const struct mesh *m, const float *corner_normals, floa
 {
 	struct mikk k;
 	struct weld_key *keys = NULL;
+	uint32_t *table = NULL;
+	size_t cap = 16;
 	struct edge_use *edges = NULL;
 	uint32_t *first_good = NULL;
 	size_t nc = 3 * m->ntris;
@@ -483,13 +510,16 @@ int mesh_corner_tangents(const struct mesh *m, const float *corner_normals, floa
 	k.groups = malloc(nc * sizeof(*k.groups));
 	k.stack = malloc((2 * m->ntris + 2) * sizeof(*k.stack));
 	keys = malloc(nc * sizeof(*keys));
-	edges = malloc(nc * sizeof(*edges));
+	while (cap < nc)
+		cap *= 2;
+	table = malloc(2 * cap * sizeof(*table));
+	edges = malloc(2 * nc * sizeof(*edges));	/* and the sort's scratch */
 	first_good = malloc(nc * sizeof(*first_good));
-	if (!k.rep || !k.tris || !k.groups || !k.stack || !keys || !edges || !first_good) {
+	if (!k.rep || !k.tris || !k.groups || !k.stack || !keys || !table || !edges || !first_good) {
 		error_set(err, ERR_NOMEM, "out of memory for the tangents of %zu triangles", m->ntris);
 		goto cleanup;
 	}
-	weld(&k, keys);
+	weld(&k, keys, table, cap);
 	classify(&k);
 	link_neighbors(&k, edges);
 	build_groups(&k);
@@ -502,6 +532,7 @@ cleanup:
 	free(k.groups);
 	free(k.stack);
 	free(keys);
+	free(table);
 	free(edges);
 	free(first_good);
 	return ret;
