@@ -214,6 +214,64 @@ static void test_real(void)
 			  expect[0].name, test_data_dir());
 }
 
+/*
+ * io/obj.c converts short decimals itself (Clinger's fast path) and the
+ * rest with strtof: every value must be strtof's, bit for bit.  Numbers of
+ * 1 to 10 significant digits, the point anywhere (".5" and "5." too), exponents -14..14, with
+ * signs, from a fixed LCG (Knuth's MMIX constants), are read as x of
+ * distinct vertices (y numbers them) and compared with strtof.
+ */
+static void test_numbers_round_like_strtof(void)
+{
+	enum { N = 6000 };
+	static char text[N * 64 + 64], num[N][40];
+	uint64_t state = 12345;
+	size_t at = 0, bad = 0;
+	struct mesh m;
+	struct error err = ERROR_INIT;
+
+	for (int i = 0; i < N; i++) {
+		char digits[16];
+		int nd, point, e;
+
+		state = state * 6364136223846793005ull + 1442695040888963407ull;
+		nd = 1 + (int)(state >> 60) % 10;
+		point = (int)(state >> 40) % (nd + 3);
+		e = (int)((state >> 20) % 29) - 14;
+		for (int k = 0; k < nd; k++)
+			digits[k] = (char)('0' + (state >> (4 + 3 * k)) % 10);
+		digits[nd] = '\0';
+		if (point <= nd)
+			snprintf(num[i], sizeof(num[i]), "%s%.*s.%s", (state >> 3) & 1 ? "-" : "",
+				 point, digits, digits + point);
+		else
+			snprintf(num[i], sizeof(num[i]), "%s0.%0*d%s", (state >> 3) & 1 ? "-" : "",
+				 point - nd, 0, digits);
+		if ((state >> 2) & 1)
+			snprintf(num[i] + strlen(num[i]), sizeof(num[i]) - strlen(num[i]), "e%d", e);
+		at += (size_t)snprintf(text + at, sizeof(text) - at, "v %s %d 0\n", num[i], i);
+	}
+	for (int i = 0; i + 2 < N; i += 3)
+		at += (size_t)snprintf(text + at, sizeof(text) - at, "f %d %d %d\n", i + 1, i + 2, i + 3);
+	write_text("numbers.obj", text);
+	CHECK_OK(mesh_read(DIR "/numbers.obj", &m, &err), &err);
+	if (err.code)
+		return;
+	CHECK(m.nverts == N);
+	for (size_t i = 0; i < m.nverts && i < N; i++) {
+		float want = strtof(num[i], NULL);
+
+		if (memcmp(&m.positions[3 * i], &want, sizeof(want))) {
+			if (bad++ < 5)
+				fprintf(stderr, "  '%s': read %.9g, strtof %.9g\n", num[i],
+					m.positions[3 * i], want);
+		}
+	}
+	CHECK(bad == 0);
+	mesh_release(&m);
+}
+
 TEST_MAIN("mesh_obj",
+	  T(test_numbers_round_like_strtof),
 	  T(test_small),
 	  T(test_real))

@@ -41,10 +41,10 @@ static uint64_t edge_key(uint32_t a, uint32_t b)
 	return a < b ? (uint64_t)a << 32 | b : (uint64_t)b << 32 | a;
 }
 
-/* The slot of key, empty (key 0) when absent; the table is at most half full. */
+/* The slot of key, empty (key 0) when absent; the table always has empty slots. */
 static struct edge *edge_find(const struct edge_table *t, uint64_t key)
 {
-	/* Fibonacci hashing (Knuth, TAOCP vol. 3, 6.4): the high bits of key * 2^64 / phi */
+	/* Fibonacci hashing (Knuth, TAOCP vol. 3, 6.4): key * 2^64 / phi, bits from 20 up */
 	size_t i = (size_t)((key * 11400714819323198485ull) >> 20) & t->mask;
 
 	while (t->slot[i].key && t->slot[i].key != key)
@@ -109,7 +109,8 @@ int mesh_topology(struct mesh *m, struct error *err)
 	size_t cap = 16;
 	uint32_t *edges, *out_used;	/* per vertex: linked edges, and linked half-edges out of it */
 
-	while (cap < 6 * m->ntris)	/* at most 3 edges per triangle, half full */
+	/* at most 3 edges per triangle: the table is at most three quarters full */
+	while (cap < 4 * m->ntris)
 		cap *= 2;
 	t.mask = cap - 1;
 	t.slot = calloc(cap, sizeof(*t.slot));
