@@ -274,12 +274,12 @@ peer_table() {
 }
 # fixed_header, fixed_row KEY MESH PREFIX RES: the fixed-costs table
 fixed_header() {
-	echo "| mesh | size | triangles | whole command | start-up | mesh load | raster | scene | trace | gutters | overlaps | write |"
-	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+	echo "| mesh | size | triangles | whole command | start-up | mesh load | raster | outputs (module wait) | scene | trace | gutters | overlaps | write |"
+	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 }
 fixed_row() {
 	f=$3
-	echo "| $1 | $4 | $(grep -c '^f ' "$2") | $(bench_wall "$f") | $(bench_bake_phase "$f" start-up) | $(bench_bake_phase "$f" 'mesh load') | $(bench_bake_phase "$f" raster) | $(bench_bake_phase "$f" scene) | $(bench_bake_phase "$f" trace) | $(bench_bake_phase "$f" gutters) | $(bench_bake_phase "$f" overlaps) | $(bench_bake_phase "$f" write) |"
+	echo "| $1 | $4 | $(grep -c '^f ' "$2") | $(bench_wall "$f") | $(bench_bake_phase "$f" start-up) | $(bench_bake_phase "$f" 'mesh load') | $(bench_bake_phase "$f" raster) | $(bench_bake_phase "$f" outputs) | $(bench_bake_phase "$f" scene) | $(bench_bake_phase "$f" trace) | $(bench_bake_phase "$f" gutters) | $(bench_bake_phase "$f" overlaps) | $(bench_bake_phase "$f" write) |"
 }
 
 # honesty_run KEY MESH: ao_honesty over HON_RUNS against two HON_REF_SAMPLES
@@ -489,6 +489,8 @@ if [ -n "$PARTIAL" ]; then
 			echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
 			echo
 			echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
+			echo "*outputs* is the output probe after the raster: what is left to wait of OpenImageIO's"
+			echo "module, which loads on another thread from the command's start (cmd_bake.c)."
 			echo
 			fixed_header
 			for k in $PEERS_ONLY; do
