@@ -33,6 +33,8 @@ static int grow(void **p, size_t *cap, size_t need, size_t size)
 
 int mesh_polys_positions(struct mesh_polys *pl, const float *p, size_t n)
 {
+	if (!n)
+		return 0;
 	if (grow((void **)&pl->positions, &pl->cap_positions, pl->npositions + n, 3 * sizeof(float)))
 		return -1;
 	memcpy(pl->positions + 3 * pl->npositions, p, 3 * n * sizeof(float));
