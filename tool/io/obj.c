@@ -6,9 +6,10 @@
  * OpenMesh path gave (tests/unit/test_mesh_obj.c holds its digests): lines
  * end at '\n' and are trimmed of " \t\r\n"; a line holding a NUL byte is
  * binary data.  Numbers are checked against the decimal grammar
- * [+-](digits[.digits]|.digits)([eE][+-]digits) and converted by strtof,
- * which rounds to nearest as the C++ stream extraction OpenMesh used does
- * (libstdc++ converts a float with strtof); "nan", "inf" and values that
+ * [+-](digits[.digits]|.digits)([eE][+-]digits) and rounded to nearest as
+ * strtof rounds them (the C++ stream extraction OpenMesh used converts a
+ * float with strtof in libstdc++): short ones exactly by Clinger's fast
+ * path, the others by strtof (parse_float); "nan", "inf" and values that
  * round beyond FLT_MAX are non-finite.  A face keeps the first occurrence
  * of each vertex (as OpenMesh did); one with fewer than three distinct
  * vertices is counted in topo.skipped_faces.  Face indices are checked
