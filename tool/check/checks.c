@@ -125,13 +125,13 @@ static int compare_regions(const void *a, const void *b)
 static size_t counted_in(const struct map_state *s, int x0, int y0, int x1, int y1)
 {
 	size_t counted = 0;
-	int x, y;
+	int y;
 
 	for (y = y0; y <= y1; y++) {
 		const uint8_t *row = s->mask + (size_t)y * (size_t)s->w;
 
-		for (x = x0; x <= x1; x++)
-			counted += row[x] != 0;
+		if (x1 >= x0)
+			counted += check_count_nonzero(row + x0, (size_t)(x1 - x0 + 1));
 	}
 	return counted;
 }
@@ -189,12 +189,9 @@ void check_regions_marked(struct map_state *s, struct finding *f, const uint8_t 
 		/* a row of a cell at a time, its counts in registers, not one store per texel */
 		for (cx = 0; cx < gw; cx++) {
 			int x0 = cx * cs, xend = x0 + cs < s->w ? x0 + cs : s->w, first = -1, last = -1;
-			size_t counted = 0, nmarked = 0;
+			size_t counted = check_count_nonzero(mrow + x0, (size_t)(xend - x0));
+			size_t nmarked = check_count_nonzero(hrow + x0, (size_t)(xend - x0));
 
-			for (x = x0; x < xend; x++) {
-				counted += mrow[x] != 0;
-				nmarked += hrow[x] != 0;
-			}
 			for (x = x0; nmarked && x < xend && first < 0; x++)
 				if (hrow[x])
 					first = x;
@@ -570,6 +567,37 @@ static int make_thumbnail(struct map_state *s, struct error *err)
 }
 
 /*
+ * One row of thumbnail_and_luminance_8bit() for a colour map of 3 or more
+ * channels: the same floats in the same order, from locals the compiler
+ * need not reload after each store (q, count, lum are distinct buffers).
+ */
+static void rgb_row_8bit(const int *restrict thumb_x, int w, float *restrict qrow, size_t *restrict count,
+			 const unsigned char *restrict p, int c, const float tables[4][256], float *restrict lum)
+{
+	const float *r = tables[0], *g = tables[1], *b = tables[2];
+	int x = 0;
+
+	while (x < w) {
+		int tx = thumb_x[x], x0 = x;
+		float *q = qrow + 3 * (size_t)tx;
+		float s0 = q[0], s1 = q[1], s2 = q[2];
+
+		for (; x < w && thumb_x[x] == tx; x++, p += c) {
+			float v0 = r[p[0]], v1 = g[p[1]], v2 = b[p[2]];
+
+			s0 += v0;	/* table floats are finite */
+			s1 += v1;
+			s2 += v2;
+			lum[x] = luminance709(v0, v1, v2);
+		}
+		q[0] = s0;
+		q[1] = s1;
+		q[2] = s2;
+		count[tx] += (size_t)(x - x0);
+	}
+}
+
+/*
  * An 8-bit map without alpha whose decode is a table per channel
  * (texture_decode_tables): its thumbnail and luminance straight from the
  * bytes, so its float image (48 MB for a 2K RGB map, written once and
@@ -596,6 +624,13 @@ static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[
 	for (y = 0; y < s->h; y++) {
 		int ty = s->thumb_y[y];
 
+		if (c >= 3 && s->tex.is_color) {	/* the common case, its tests out of the loop */
+			rgb_row_8bit(s->thumb_x, s->w, image_at(t, 0, ty), count + (size_t)ty * (size_t)s->tw,
+				     p, c, tables, s->lum + i);
+			p += (size_t)s->w * (size_t)c;
+			i += (size_t)s->w;
+			continue;
+		}
 		for (x = 0; x < s->w;) {
 			int tx = s->thumb_x[x], x0 = x;
 			float *q = image_at(t, tx, ty);
@@ -656,12 +691,11 @@ static int make_heatmap(struct map_state *s, struct error *err)
 /* The share of the texels that matter that some finding marked (the HTML report's "where it fails"). */
 static void count_flagged(struct map_state *s)
 {
-	size_t i, n = (size_t)s->w * (size_t)s->h, flagged = 0, all = 0;
+	size_t n = (size_t)s->w * (size_t)s->h, flagged, all;
 
-	for (i = 0; i < n; i++) {
-		all += s->flagged[i];
-		flagged += s->flagged[i] && s->mask[i];
-	}
+	/* flagged[] holds 0 or 1 (check_heat, check_darkness): its sum is its count of non-zero bytes */
+	all = check_count_nonzero(s->flagged, n);
+	flagged = check_count_nonzero_both(s->flagged, s->mask, n);
 	s->out->m.flagged_fraction = s->nmask ? (double)flagged / (double)s->nmask : 0;
 	s->out->m.flagged_map_fraction = n ? (double)all / (double)n : 0;
 }

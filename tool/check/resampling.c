@@ -26,7 +26,6 @@
 #define SCORE_SLACK 0.15	/* a smaller candidate this close to the best wins (see pick) */
 #define REPEAT_MIN_PAIRS 8	/* a column with fewer counted pairs says nothing */
 #define REPEAT_MIN_SHARE 0.9	/* of a line's pairs equal: it repeats the line before */
-#define REPEAT_MAX_DRIFT 2.0	/* texels the run starts may stray from a regular grid */
 /*
  * Tiles: phase coherence |sum Y(f0 + d) Y(f0 - d)| / sum |Y(f0 + d)| |Y(f0 - d)|
  * over d = -1, 0, 1 bins and the tile's lines; lines of random phase give
@@ -181,10 +180,15 @@ cleanup:
 }
 
 /*
- * The source size from the shares of inversions: the best candidate when
- * it reaches MIN_SCORE, or a smaller local maximum within SCORE_SLACK of
- * it (an enlargement by k also flips signs about 3m when 3m < n, and
- * pixel replication about every odd multiple of m, as strongly as about m).
+ * The source sizes the shares of inversions allow, smallest first: the
+ * smaller local maxima within SCORE_SLACK of the best (an enlargement by k
+ * also flips signs about 3m when 3m < n, and pixel replication about every
+ * odd multiple of m, as strongly as about m), then the best, when it
+ * reaches MIN_SCORE.  The axis takes the first; the caller may move on to
+ * the next when one does not show locally (resampling_take): a decal's
+ * edges on flat paint flip signs about some indices over the whole map
+ * too, above or below the true source (the WaterBottle's about 52 of 256
+ * in u, under an enlargement's 85).
  */
 static void pick(const long long *inv, const long long *pairs, int n, struct resampling_axis *a)
 {
@@ -198,68 +202,178 @@ static void pick(const long long *inv, const long long *pairs, int n, struct res
 			best = c;
 	if (best < 0 || SHARE(best) < MIN_SCORE)
 		return;
-	for (c = lo; c <= best; c++) {
+	a->ncand = 0;
+	for (c = lo; c <= best && a->ncand < RESAMPLING_MAX_CANDIDATES; c++) {
 		s[0] = SHARE(c - 1);
 		s[1] = SHARE(c);
 		s[2] = SHARE(c + 1);
-		if (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK && s[1] >= s[0] && s[1] >= s[2])
-			break;
+		if (c == best || (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK &&
+				  s[1] >= s[0] && s[1] >= s[2])) {
+			a->cand[a->ncand] = c;
+			a->cand_score[a->ncand++] = s[1];
+		}
 	}
-	a->detected = 1;
-	a->source = c;
-	a->resolution = (double)c / n;
-	a->score = SHARE(c);
+	if (a->cand[a->ncand - 1] != best) {
+		/* more smaller maxima than room: the best stays the last resort */
+		a->cand[a->ncand - 1] = best;
+		a->cand_score[a->ncand - 1] = SHARE(best);
+	}
+	resampling_take(a, 0, n);
 #undef SHARE
+}
+
+void resampling_take(struct resampling_axis *a, int i, int n)
+{
+	a->detected = 1;
+	a->source = a->cand[i];
+	a->resolution = (double)a->cand[i] / n;
+	a->score = a->cand_score[i];
 }
 
 /* -- pixel replication: repeated columns -------------------------------- */
 
 /*
- * same[i] of pairs[i] counted texel pairs (i, i - 1) along the axis are
- * equal; a line repeats its neighbour when nearly all of them are (JPEG
- * blocks of flat colour and smooth 8-bit ramps repeat texels too, but not
- * along whole lines).  The lines with too few pairs say nothing and are
- * left out.  Replication by k = n / m starts a new run of repeats at
- * ceil(j k - 1/2) (texel centres aligned) for source texel j: the starts
- * stay within a texel or two of j k + phase over the whole axis, where
- * runs of chance repeats drift away from any such grid.
+ * Line i along the axis (i >= 1) says something when at least
+ * REPEAT_MIN_PAIRS of its texel pairs (i, i - 1) were counted, and repeats
+ * its neighbour when nearly all of them are equal (JPEG blocks of flat
+ * colour and smooth 8-bit ramps repeat texels too, but not along whole
+ * lines; flat paint does, which is why the pattern is fitted below rather
+ * than the repeats counted).
  */
+static int line_known(const unsigned *pairs, int i)
+{
+	return pairs[i] >= REPEAT_MIN_PAIRS;
+}
+
+static int line_repeats(const unsigned *same, const unsigned *pairs, int i)
+{
+	return line_known(pairs, i) && same[i] >= REPEAT_MIN_SHARE * pairs[i];
+}
+
+/*
+ * Replication of m source texels to n, at any rational factor n / m: line
+ * i shows source texel floor((i m + p) / n) for some phase p in 0 .. n - 1
+ * (p = m / 2 with texel centres aligned, as OpenImageIO's resample and
+ * every common resizer do; other crops of the map shift it), so it repeats
+ * line i - 1 exactly when (i m + p) mod n >= m.  For one m the lines fall
+ * into n classes r = i m mod n; line i repeats under phase p when (r + p)
+ * mod n lies in [m, n), a circular window over the classes, so the counts
+ * of repeats and of known lines inside the window for every phase come
+ * from prefix sums: O(n) per m.  The pattern fits when at least
+ * REPEAT_FIT of the lines it predicts as repeats are repeats and at most
+ * REPEAT_STRAY of the others are (flat paint repeating by chance); of the
+ * fits the one with fewest lines wrong (predicted repeats that do not
+ * repeat, plus repeats it does not predict) wins: with lines unknown
+ * (flat) the patterns of m - 1 and m + 1 can slide along the known ones
+ * and fit too, mostly not without a line wrong; and a pattern whose
+ * repeats are a subset of the true one's leaves the true one's others
+ * wrong.  On a tie (a known stretch too short to tell m from m + 1) the
+ * phase nearest p = m / 2 wins, texel centres aligned, then the smallest
+ * m (the most repeats).  Only m that can pass both
+ * tests given the total of repeats are tried; an original has next to no
+ * repeated lines and costs nothing.
+ */
+#define REPEAT_FIT 0.95		/* of the predicted repeats seen: 8-bit replication is exact */
+#define REPEAT_STRAY 0.25	/* of the lines predicted new that repeat by chance */
+#define REPEAT_MIN_LINES 16	/* predicted repeats seen: fewer say nothing */
+
 static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, struct resampling_axis *a)
 {
-	int known = 1, runs = 1, i, j = 0;
-	double k, lo = 0.0, hi = 0.0;
+	int lo = n / MIN_FACTOR_DIV, hi = n - n / MAX_DIV, known = 0, total = 0, i, m, best_m = -1;
+	long long *cls, best_wrong = 0;
+	int best_mdist = 0;
+	double tn;
 
-	for (i = 1; i < n; i++)
-		if (pairs[i] >= REPEAT_MIN_PAIRS) {
-			known++;
-			runs += same[i] < REPEAT_MIN_SHARE * pairs[i];
-		}
-	if (known < n / 2 || runs < 16 || runs * MIN_FACTOR_DIV < known || runs >= known - known / 16)
-		return;
-	k = (double)known / runs;
-	/* the first line starts run 0; lines left out shift nothing */
-	for (i = 1, known = 1; i < n; i++) {
-		double off;
-
-		if (pairs[i] < REPEAT_MIN_PAIRS)
-			continue;
-		known++;
-		if (!(same[i] < REPEAT_MIN_SHARE * pairs[i]))
-			continue;
-		off = (known - 1) - ++j * k;
-		lo = off < lo ? off : lo;
-		hi = off > hi ? off : hi;
+	for (i = 1; i < n; i++) {
+		known += line_known(pairs, i);
+		total += line_repeats(same, pairs, i);
 	}
-	if (hi - lo > REPEAT_MAX_DRIFT)
+	if (known < n / 4 || total < REPEAT_MIN_LINES)
+		return;
+	/*
+	 * Fitting m needs about n - m <= tn / REPEAT_FIT and m - m
+	 * REPEAT_STRAY <= n - tn, tn the repeats scaled to all n lines (the
+	 * unknown ones fall anywhere in the pattern); the range allows twice
+	 * that, so only the cost depends on it.
+	 */
+	tn = (double)total * n / known;
+	if (lo < (int)floor(n - 2.0 * tn / REPEAT_FIT))
+		lo = (int)floor(n - 2.0 * tn / REPEAT_FIT);
+	if (hi > (int)ceil((n - 0.5 * tn) / (1.0 - REPEAT_STRAY)))
+		hi = (int)ceil((n - 0.5 * tn) / (1.0 - REPEAT_STRAY));
+	if (lo < 16)
+		lo = 16;
+	if (lo > hi)
+		return;
+	cls = malloc(2 * ((size_t)n + 1) * sizeof(long long));
+	if (!cls)
+		return;		/* the DCT part still looks */
+	for (m = lo; m <= hi; m++) {
+		long long *rep = cls, *kn = cls + n + 1, best_in = -1, best_kin = 0;
+		int p, r, w = n - m, dist, best_dist = n;
+
+		memset(cls, 0, 2 * ((size_t)n + 1) * sizeof(long long));
+		for (i = 1, r = m % n; i < n; i++, r = (r + m) % n) {
+			rep[r + 1] += line_repeats(same, pairs, i);
+			kn[r + 1] += line_known(pairs, i);
+		}
+		for (r = 0; r < n; r++) {
+			rep[r + 1] += rep[r];
+			kn[r + 1] += kn[r];
+		}
+		/* phase p: classes r with (r + p) mod n in [m, n): r in [m - p, n - p) mod n */
+		for (p = 0; p < n; p++) {
+			int s = ((m - p) % n + n) % n, e = s + w;
+			long long in, kin;
+
+			if (e <= n) {
+				in = rep[e] - rep[s];
+				kin = kn[e] - kn[s];
+			} else {
+				in = rep[n] - rep[s] + rep[e - n];
+				kin = kn[n] - kn[s] + kn[e - n];
+			}
+			dist = abs(p - m / 2);
+			dist = dist < n - dist ? dist : n - dist;
+			if (in > best_in || (in == best_in && dist < best_dist)) {
+				best_in = in;
+				best_kin = kin;
+				best_dist = dist;
+			}
+		}
+		if (best_kin >= REPEAT_MIN_LINES && best_in >= REPEAT_FIT * best_kin &&
+		    total - best_in <= REPEAT_STRAY * (known - best_kin)) {
+			long long wrong = (best_kin - best_in) + (total - best_in);
+
+			/* m rises: on a tie the first fit, with the most repeats, stays */
+			if (best_m < 0 || wrong < best_wrong ||
+			    (wrong == best_wrong && best_dist < best_mdist)) {
+				best_m = m;
+				best_wrong = wrong;
+				best_mdist = best_dist;
+			}
+		}
+	}
+	free(cls);
+	if (best_m < 0)
 		return;
 	a->detected = 1;
 	a->nearest = 1;
-	a->resolution = (double)runs / known;
-	a->source = (int)lround(a->resolution * n);
+	a->source = best_m;
+	a->resolution = (double)best_m / n;
 	a->score = 1.0;
 }
 
-/* Counts equal neighbours along u (per column) and v (per row) over the masked texels. */
+/*
+ * Counts equal neighbours along u (per column) and v (per row) over the
+ * masked texels, in 2x2 blocks (the texel, its left, upper and upper-left
+ * neighbours): a pair along u counts only where the block varies along v,
+ * a pair along v only where it varies along u.  Replication copies whole
+ * lines, variation across them included, so its pairs still count and are
+ * equal; flat paint has equal pairs too, but no variation either way, so
+ * it says nothing (a WaterBottle crop repeats 137 of its 255 rows by
+ * chance when flat texels count, 21 with replication of none).
+ */
 static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct resampling_result *out,
 			 struct error *err)
 {
@@ -279,22 +393,26 @@ static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct 
 		float *b0 = bufs + (size_t)tt * 2 * (size_t)w, *b1 = b0 + w;
 
 		plane_thread_band(h, 1, tt, omp_get_num_threads(), &y0, &y1);
-		for (yy = y0; yy < y1; yy++) {
-			const float *r = plane_src_row(p, yy, b0), *ru = yy > 0 ? plane_src_row(p, yy - 1, b1) : NULL;
+		for (yy = y0 > 0 ? y0 : 1; yy < y1; yy++) {
+			const float *r = plane_src_row(p, yy, b0), *ru = plane_src_row(p, yy - 1, b1);
 			const uint8_t *m = mask ? mask + (size_t)yy * (size_t)w : NULL;
-			const uint8_t *mu = mask && yy > 0 ? m - w : NULL;
+			const uint8_t *mu = mask ? m - w : NULL;
 			unsigned vs = 0, vp = 0;
 
-			for (xx = 1; xx < w; xx++)
-				if (!m || (m[xx] && m[xx - 1])) {
+			for (xx = 1; xx < w; xx++) {
+				float a = r[xx - 1], b = r[xx], c = ru[xx - 1], d = ru[xx];
+
+				if (m && !(m[xx] && m[xx - 1] && mu[xx] && mu[xx - 1]))
+					continue;
+				if (a != c || b != d) {
 					pairs[xx]++;
-					same[xx] += r[xx] == r[xx - 1];
+					same[xx] += a == b;
 				}
-			for (xx = 0; ru && xx < w; xx++)
-				if (!m || (m[xx] && mu[xx])) {
+				if (a != b || c != d) {
 					vp++;
-					vs += r[xx] == ru[xx];
+					vs += b == d;
 				}
+			}
 			sv[2 * (size_t)yy] = vs;
 			sv[2 * (size_t)yy + 1] = vp;
 		}
@@ -407,45 +525,55 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
 							     (re[2] * re[2] + im[2] * im[2]));
 }
 
-int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
-		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-		     signed char *out, struct error *err)
+/*
+ * The tiles for nf mirror frequencies f0[] at once (interpolation) or for
+ * replication (nf 1, f0 unused): out[i * nx * ny + t].  The texels of a
+ * tile line are gathered once for all of them.
+ */
+static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
+		     const double *f0, int nf, int a, int tile, int nx, int ny, signed char *out,
+		     struct error *err)
 {
-	int w = plane0->w, h = plane0->h, n = a ? h : w, t;
-	float *k = malloc(6 * (size_t)tile * sizeof(float));
+	int w = plane0->w, h = plane0->h, t, i;
+	size_t nt = (size_t)nx * (size_t)ny;
+	float *k = malloc(6 * (size_t)tile * (size_t)nf * sizeof(float));
 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
-	tile_kernels(axis->source / (2.0 * n), tile, k);
+	for (i = 0; i < nf; i++)
+		tile_kernels(f0[i], tile, k + 6 * (size_t)tile * (size_t)i);
 	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
-		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, i, j;
+		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, j, c;
 		int x1 = x0 + tile < w ? x0 + tile : w, y1 = y0 + tile < h ? y0 + tile : h;
-		double acc[3] = { 0, 0, 0 }, same = 0.0, pairs = 0.0;
+		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
 		float line[256];
 
-		out[t] = -1;
+		memset(acc, 0, sizeof(acc));
+		for (c = 0; c < nf; c++)
+			out[(size_t)c * nt + (size_t)t] = -1;
 		if (x1 - x0 < tile || y1 - y0 < tile)
 			continue;	/* partial tiles at the edges: too short a window */
 		for (j = 0; j < tile; j++) {
-			int full = 1;
+			int full = 1, ii;
 
-			for (i = 0; i < tile && full; i++) {
-				int x = a ? x0 + j : x0 + i, y = a ? y0 + i : y0 + j;
+			for (ii = 0; ii < tile && full; ii++) {
+				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
 
 				full = !mask || mask[(size_t)y * (size_t)w + (size_t)x];
-				line[i] = full ? plane_src_at(plane0, x, y) : 0.0f;
+				line[ii] = full ? plane_src_at(plane0, x, y) : 0.0f;
 			}
 			if (!full)
 				continue;
 			lines++;
 			if (axis->nearest) {
-				for (i = 1; i < tile; i++) {
+				for (ii = 1; ii < tile; ii++) {
 					pairs += 1.0;
-					same += line[i] == line[i - 1];
+					same += line[ii] == line[ii - 1];
 				}
 			} else {
-				tile_line(line, k, tile, acc);
+				for (c = 0; c < nf; c++)
+					tile_line(line, k + 6 * (size_t)tile * (size_t)c, tile, acc[c]);
 			}
 		}
 		if (lines < TILE_MIN_LINES)
@@ -456,10 +584,33 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 			out[t] = same >= TILE_REPEAT_SHARE * expect * pairs &&
 				 same <= (1.0 - 0.5 * axis->resolution) * pairs;
 		} else {
-			out[t] = acc[2] > 0.0 && sqrt(acc[0] * acc[0] + acc[1] * acc[1]) >=
-						 TILE_MIN_COHERENCE * acc[2];
+			for (c = 0; c < nf; c++)
+				out[(size_t)c * nt + (size_t)t] =
+					acc[c][2] > 0.0 && sqrt(acc[c][0] * acc[c][0] + acc[c][1] * acc[c][1]) >=
+							 TILE_MIN_COHERENCE * acc[c][2];
 		}
 	}
 	free(k);
 	return 0;
+}
+
+int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
+		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+		     signed char *out, struct error *err)
+{
+	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
+
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, nx, ny, out, err);
+}
+
+int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
+				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+				signed char *out, struct error *err)
+{
+	double f0[RESAMPLING_MAX_CANDIDATES];
+	int i;
+
+	for (i = 0; i < axis->ncand; i++)
+		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, nx, ny, out, err);
 }

@@ -17,8 +17,15 @@
  *   flips signs about some indices in every row it crosses, lands in a few
  *   spectral rows instead of all of them.
  * - Pixel replication ("nearest"): whole columns (rows) repeat their
- *   neighbour in a regular pattern, one repeat per n - m of them; JPEG
- *   noise aside this is exact.
+ *   neighbour in the pattern of m to n, line i repeating line i - 1 when
+ *   (i m + p) mod n >= m for a phase p; the pattern is fitted for every m
+ *   and p that the count of repeats allows, with texels of flat paint (no
+ *   variation across the axis) left out.  JPEG noise aside this is exact.
+ *
+ * The DCT may allow several sources (a decal's edges on flat paint flip
+ * signs about some index too); they are kept smallest first and the
+ * caller takes the first that shows locally (resampling_take,
+ * resampling_tiles_candidates).
  *
  * The DCT spectra come from the rows the band pass has prepared (filled
  * and deblocked), collected as it streams (resampling_collect_row is a
@@ -31,12 +38,18 @@
 #include "check/plane_src.h"
 #include "core/error.h"
 
+#define RESAMPLING_MAX_CANDIDATES 4
+
 struct resampling_axis {
 	int detected;		/* 1: enlarged along this axis */
 	int nearest;		/* found by repeats (pixel replication) */
 	int source;		/* the size it was enlarged from, in texels */
 	double resolution;	/* source / size (1 when not detected) */
 	double score;		/* the share of sign inversions (2p - 1) at the source index */
+	/* interpolation: the sources the DCT allows, smallest first; source is one of them */
+	int ncand;
+	int cand[RESAMPLING_MAX_CANDIDATES];
+	double cand_score[RESAMPLING_MAX_CANDIDATES];
 };
 
 struct resampling_result {
@@ -60,6 +73,9 @@ void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
 		      const uint8_t *mask, struct resampling_result *out, struct error *err);
 
+/* Makes candidate i the axis's source (n: the axis's size in texels). */
+void resampling_take(struct resampling_axis *a, int i, int n);
+
 /*
  * Where the map shows the signature it was found with, tile by tile (tile
  * x tile texels, 16 <= tile <= 256, nx * ny from the top left): out[t] is 1 when tile t shows
@@ -73,5 +89,13 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
 		     signed char *out, struct error *err);
+
+/*
+ * The same for every candidate of an interpolated axis at once, in one
+ * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them).
+ */
+int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
+				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
+				signed char *out, struct error *err);
 
 #endif
