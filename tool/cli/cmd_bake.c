@@ -469,7 +469,7 @@ static int bake_ao_main(int argc, char **argv)
 	 * (io/image_io.h); probe_outputs below, the first image call, waits for
 	 * it, so the outputs are still claimed before the bake.
 	 */
-	cli_warm_up(a.ao.threads);
+	cli_warm_up(a.ao.threads, 1);	/* bake writes an image */
 	t_start = clock_age_seconds();	/* start-up: with the worker threads' start */
 	if (mesh_read(a.mesh_path, &m, &err))
 		return cli_fail(&err, EXIT_INPUT);
