@@ -453,6 +453,69 @@ static void test_threads(void)
 	color_config_free(cfg);
 }
 
+struct display_job {
+	struct color_config *cfg;
+	pthread_barrier_t *go;
+	float out[3];
+	int failed;
+};
+
+static void *display_job(void *arg)
+{
+	struct display_job *job = arg;
+	struct error err = ERROR_INIT;
+	int i;
+
+	pthread_barrier_wait(job->go);
+	for (i = 0; i < 20 && !job->failed; i++) {
+		float px[3] = { 0.18f, 0.5f, 1.0f };
+
+		job->failed = color_to_display(job->cfg, NULL, NULL, px, 1, 3, &err);
+		memcpy(job->out, px, sizeof(px));
+	}
+	return NULL;
+}
+
+/*
+ * Display conversions from several threads at once on a fresh config, the
+ * default display and view resolved by name each time, as check's parallel
+ * thumbnails do: the name queries must not race (color_ocio.cpp's
+ * names_lock; without it, a check of 35 maps read freed names or "unknown
+ * display ''" in 8 runs of 40 under AddressSanitizer).  The race is in the
+ * config's first name queries, so each round takes a new config and the
+ * threads start together.
+ */
+static void test_display_threads(void)
+{
+	static struct display_job jobs[4];
+	pthread_barrier_t go;
+	pthread_t tid[4];
+	int round, t, bad = 0;
+
+	for (round = 0; round < 200 && !bad; round++) {
+		struct color_config *cfg = load_bundled();
+
+		if (!cfg) {
+			CHECK(cfg != NULL);
+			return;
+		}
+		pthread_barrier_init(&go, NULL, 4);
+		for (t = 0; t < 4; t++) {
+			jobs[t].cfg = cfg;
+			jobs[t].go = &go;
+			jobs[t].failed = 0;
+			CHECK(pthread_create(&tid[t], NULL, display_job, &jobs[t]) == 0);
+		}
+		for (t = 0; t < 4; t++)
+			pthread_join(tid[t], NULL);
+		pthread_barrier_destroy(&go);
+		for (t = 0; t < 4; t++)	/* one processor for all: the same bits */
+			bad += jobs[t].failed || memcmp(jobs[t].out, jobs[0].out, sizeof(jobs[0].out)) != 0;
+		color_config_free(cfg);
+	}
+	CHECK(bad == 0);
+}
+
 static const char env_config[] =
 	"ocio_profile_version: 2\n"
 	"roles:\n"
@@ -571,5 +634,5 @@ static void test_version(void)
 TEST_MAIN("color",
 	T(test_bundled_source), T(test_srgb_curve), T(test_gamma22), T(test_round_trip),
 	T(test_channels), T(test_grey_many), T(test_rgba_many), T(test_names), T(test_unknown_space),
-	T(test_raw_is_passthrough), T(test_display), T(test_threads), T(test_config_precedence),
+	T(test_raw_is_passthrough), T(test_display), T(test_threads), T(test_display_threads), T(test_config_precedence),
 	T(test_config_errors), T(test_version))

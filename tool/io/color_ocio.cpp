@@ -5,7 +5,12 @@
  * error names the config file in use.  Nothing is cached globally: a
  * struct color_config owns its OCIO::Config, whose own processor cache
  * (guarded by OpenColorIO's mutex) makes repeated conversions cheap, so one
- * config may be used from several threads at once.
+ * config may be used from several threads at once.  Its display and view
+ * name queries are not safe that way: in OpenColorIO 2.1 getDisplay(),
+ * getDefaultDisplay() and getView() return pointers into lists the config
+ * rebuilds on each call, and check's parallel thumbnails read a freed name
+ * (AddressSanitizer, 8 runs in 40 of a check of 35 maps); so names_lock
+ * serialises every name query, and the names leave it as std::string.
  *
  * Pixels are converted in place through a CPU processor on a packed float
  * image desc of three channels whose x stride is the caller's channel
@@ -15,6 +20,8 @@
  * each of them for the neutral-preserving transforms of the bundled config).
  */
 #include <OpenColorIO/OpenColorIO.h>
+
+#include <mutex>
 
 #include <cerrno>
 #include <cstdio>
@@ -35,6 +42,7 @@ namespace OCIO = OCIO_NAMESPACE;
 
 struct color_config {
 	OCIO::ConstConfigRcPtr config;
+	mutable std::mutex names_lock;	/* display and view name queries (top comment) */
 	std::string source;		/* path of the config file */
 	std::string linear;		/* canonical name of role scene_linear */
 };
@@ -200,6 +208,7 @@ int resolve_display(const struct color_config *cfg, const char *display, const c
 {
 	if (!cfg)
 		return error_set(err, ERR_INVALID, "no colour config loaded");
+	std::lock_guard<std::mutex> hold(cfg->names_lock);
 	const OCIO::Config &c = *cfg->config;
 	std::string d = display && *display ? display : c.getDefaultDisplay();
 	std::string known;
@@ -254,9 +263,14 @@ int display_body(const struct color_config *cfg, const char *display, const char
 	    resolve_display(cfg, display, view, &d, &v, err))
 		return -1;
 	try {
-		apply_processor(cfg->config->getProcessor(cfg->linear.c_str(), d.c_str(), v.c_str(),
-							  OCIO::TRANSFORM_DIR_FORWARD),
-				pixels, npixels, channels);
+		OCIO::ConstProcessorRcPtr proc;
+		{
+			/* a display processor is built from the display's views: under the names' lock */
+			std::lock_guard<std::mutex> hold(cfg->names_lock);
+			proc = cfg->config->getProcessor(cfg->linear.c_str(), d.c_str(), v.c_str(),
+							 OCIO::TRANSFORM_DIR_FORWARD);
+		}
+		apply_processor(proc, pixels, npixels, channels);
 	} catch (const OCIO::Exception &e) {
 		return error_set(err, ERR_INTERNAL, "cannot apply display '%s' view '%s' of config '%s': %s",
 				 d.c_str(), v.c_str(), cfg->source.c_str(),
