@@ -41,7 +41,7 @@ for o in $(find "$OBJ/obj/tool" -name '*.o' ! -path '*/cli/main.o' ! -name image
 	[ -f "$src.c" ] || [ -f "$src.cpp" ] || continue
 	objs="$objs $o"
 done
-libs="-Wl,--no-as-needed $(pkg-config --libs OpenImageIO) -Wl,--as-needed $(pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread"
+libs="-Wl,--no-as-needed $(pkg-config --libs OpenImageIO) -Wl,--as-needed $(pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle libpng) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread"
 link() { # NAME FLAGS...: W/NAME, linked with OpenImageIO at start
 	_n=$1
 	shift
