@@ -34,6 +34,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include "core/error.h"
+#include "core/grow.h"
 #include "core/fsutil.h"
 
 #define PI 3.14159265358979323846
@@ -59,28 +60,11 @@ struct builder {
 	int out_of_memory;	/* sticky: checked once before writing */
 };
 
-static int grow(void **p, size_t *cap, size_t need, size_t elem_size)
-{
-	size_t n = *cap ? *cap : 1024;
-	void *q;
-
-	if (need <= *cap)
-		return 0;
-	while (n < need)
-		n *= 2;
-	q = realloc(*p, n * elem_size);
-	if (!q)
-		return -1;
-	*p = q;
-	*cap = n;
-	return 0;
-}
-
 /* Appends one dim-vector (zeros when v is NULL) to a builder array; its index. */
 static uint32_t builder_push(struct builder *b, double **arr, size_t *n, size_t *cap, int dim,
 			     const double *v)
 {
-	if (grow((void **)arr, cap, (size_t)dim * (*n + 1), sizeof(double))) {
+	if (array_grow((void **)arr, cap, (size_t)dim * (*n + 1), sizeof(double))) {
 		b->out_of_memory = 1;
 		return 0;
 	}
@@ -117,8 +101,8 @@ static void builder_add_tri(struct builder *b, int material, const struct corner
 
 	if (b->out_of_memory)
 		return;
-	if (grow((void **)&b->corners, &b->corner_cap, 3 * (b->ntris + 1), sizeof(*b->corners)) ||
-	    grow((void **)&b->tri_material, &b->tri_cap, b->ntris + 1, sizeof(int))) {
+	if (array_grow((void **)&b->corners, &b->corner_cap, 3 * (b->ntris + 1), sizeof(*b->corners)) ||
+	    array_grow((void **)&b->tri_material, &b->tri_cap, b->ntris + 1, sizeof(int))) {
 		b->out_of_memory = 1;
 		return;
 	}

@@ -355,3 +355,12 @@ int image_png_read_8bit(const char *path, const struct image_read_options *opt,
 {
 	return run(path, read_limit(opt), opt ? opt->first_channels : 0, 0, img8, img, info, err);
 }
+
+const char *image_png_version(void)
+{
+	static char text[48];
+
+	if (!text[0])
+		snprintf(text, sizeof(text), "libpng %s", png_get_libpng_ver(NULL));
+	return text;
+}

@@ -27,4 +27,7 @@ int image_png_read_8bit(const char *path, const struct image_read_options *opt,
 			struct image_u8 *img8, struct image *img, struct image_info *info,
 			struct error *err);
 
+/* "libpng 1.6.39" for --version: the library in use (png_get_libpng_ver). */
+const char *image_png_version(void);
+
 #endif

@@ -11,31 +11,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include "io/mesh_build.h"
+#include "core/grow.h"
 #include "core/mesh_topology.h"
-
-/* Grows *p (element size) to hold at least need elements; -1 when out of memory. */
-static int grow(void **p, size_t *cap, size_t need, size_t size)
-{
-	size_t n = *cap ? *cap : 1024;
-	void *q;
-
-	if (need <= *cap)
-		return 0;
-	while (n < need)
-		n *= 2;
-	q = realloc(*p, n * size);
-	if (!q)
-		return -1;
-	*p = q;
-	*cap = n;
-	return 0;
-}
 
 int mesh_polys_positions(struct mesh_polys *pl, const float *p, size_t n)
 {
 	if (!n)
 		return 0;
-	if (grow((void **)&pl->positions, &pl->cap_positions, pl->npositions + n, 3 * sizeof(float)))
+	if (array_grow((void **)&pl->positions, &pl->cap_positions, pl->npositions + n, 3 * sizeof(float)))
 		return -1;
 	memcpy(pl->positions + 3 * pl->npositions, p, 3 * n * sizeof(float));
 	pl->npositions += n;
@@ -50,10 +33,10 @@ int mesh_polys_corner(struct mesh_polys *pl, uint32_t v, const float *uv, const 
 	if (c + 1 > cap) {
 		size_t cv = cap, cu = cap, cn = cap, ch = cap;
 
-		if (grow((void **)&pl->vert, &cv, c + 1, sizeof(uint32_t)) ||
-		    grow((void **)&pl->uv, &cu, c + 1, 2 * sizeof(float)) ||
-		    grow((void **)&pl->normal, &cn, c + 1, 3 * sizeof(float)) ||
-		    grow((void **)&pl->has, &ch, c + 1, 1))
+		if (array_grow((void **)&pl->vert, &cv, c + 1, sizeof(uint32_t)) ||
+		    array_grow((void **)&pl->uv, &cu, c + 1, 2 * sizeof(float)) ||
+		    array_grow((void **)&pl->normal, &cn, c + 1, 3 * sizeof(float)) ||
+		    array_grow((void **)&pl->has, &ch, c + 1, 1))
 			return -1;
 		pl->cap_corners = cv;
 	}
@@ -72,8 +55,8 @@ int mesh_polys_end(struct mesh_polys *pl, int32_t material)
 	size_t cs = pl->cap_polys, cm = pl->cap_polys;
 
 	if (pl->npolys + 2 > pl->cap_polys) {
-		if (grow((void **)&pl->start, &cs, pl->npolys + 2, sizeof(size_t)) ||
-		    grow((void **)&pl->material, &cm, pl->npolys + 2, sizeof(int32_t)))
+		if (array_grow((void **)&pl->start, &cs, pl->npolys + 2, sizeof(size_t)) ||
+		    array_grow((void **)&pl->material, &cm, pl->npolys + 2, sizeof(int32_t)))
 			return -1;
 		pl->cap_polys = cs;
 	}

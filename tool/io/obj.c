@@ -24,6 +24,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 #include "io/mesh_build.h"
+#include "core/grow.h"
 #include "io/mtl.h"
 #include "io/obj.h"
 
@@ -82,24 +83,6 @@ static int line_error(const struct obj_scan *sc, int lineno, const char *fmt, ..
 static int nomem(const struct obj_scan *sc)
 {
 	return error_set(sc->err, ERR_NOMEM, "'%s': out of memory", sc->path);
-}
-
-/* Grows *p to at least need elements of size bytes; -1 when out of memory. */
-static int grow(void **p, size_t *cap, size_t need, size_t size)
-{
-	size_t n = *cap ? *cap : 1024;
-	void *q;
-
-	if (need <= *cap)
-		return 0;
-	while (n < need)
-		n *= 2;
-	q = realloc(*p, n * size);
-	if (!q)
-		return -1;
-	*p = q;
-	*cap = n;
-	return 0;
 }
 
 enum number_status { NUMBER_OK, NUMBER_MISSING, NUMBER_MALFORMED, NUMBER_NONFINITE };
@@ -268,7 +251,7 @@ static int scan_face(struct obj_scan *sc, const char *p, int lineno, int32_t mat
 						  k == 0 ? "face" : k == 1 ? "texture coordinate" : "normal",
 						  written);
 		}
-		if (grow((void **)&sc->corner, &sc->cap_corners, sc->ncorners + 1, 3 * sizeof(int32_t)))
+		if (array_grow((void **)&sc->corner, &sc->cap_corners, sc->ncorners + 1, 3 * sizeof(int32_t)))
 			return nomem(sc);
 		for (int k = 0; k < 3; k++)
 			sc->corner[3 * sc->ncorners + k] = (int32_t)idx[k];
@@ -282,9 +265,9 @@ static int scan_face(struct obj_scan *sc, const char *p, int lineno, int32_t mat
 		return line_error(sc, lineno, "face mixes corners with and without texture coordinates");
 	size_t cs = sc->cap_faces, cm = sc->cap_faces, cl = sc->cap_faces;
 	if (sc->nfaces + 2 > sc->cap_faces) {
-		if (grow((void **)&sc->face_start, &cs, sc->nfaces + 2, sizeof(size_t)) ||
-		    grow((void **)&sc->face_material, &cm, sc->nfaces + 2, sizeof(int32_t)) ||
-		    grow((void **)&sc->face_line, &cl, sc->nfaces + 2, sizeof(int)))
+		if (array_grow((void **)&sc->face_start, &cs, sc->nfaces + 2, sizeof(size_t)) ||
+		    array_grow((void **)&sc->face_material, &cm, sc->nfaces + 2, sizeof(int32_t)) ||
+		    array_grow((void **)&sc->face_line, &cl, sc->nfaces + 2, sizeof(int)))
 			return nomem(sc);
 		sc->cap_faces = cs;
 	}
@@ -323,7 +306,7 @@ static int scan_usemtl(struct obj_scan *sc, const char *rest, int lineno, int32_
 	if (sc->nmaterials == sc->cap_materials) {
 		size_t cap = (size_t)sc->cap_materials;
 
-		if (grow((void **)&sc->materials, &cap, cap + 1, sizeof(*sc->materials)))
+		if (array_grow((void **)&sc->materials, &cap, cap + 1, sizeof(*sc->materials)))
 			return nomem(sc);
 		sc->cap_materials = (int)cap;
 	}
@@ -340,7 +323,7 @@ static int scan_mtllib(struct obj_scan *sc, const char *rest)
 	if (sc->nmtllibs == sc->cap_mtllibs) {
 		size_t cap = (size_t)sc->cap_mtllibs;
 
-		if (grow((void **)&sc->mtllibs, &cap, cap + 1, sizeof(char *)))
+		if (array_grow((void **)&sc->mtllibs, &cap, cap + 1, sizeof(char *)))
 			return nomem(sc);
 		sc->cap_mtllibs = (int)cap;
 	}
@@ -355,7 +338,7 @@ static int scan_mtllib(struct obj_scan *sc, const char *rest)
 static int push_values(const struct obj_scan *sc, float **a, size_t *count, size_t *cap,
 		       const float *val, int n)
 {
-	if (grow((void **)a, cap, *count + 1, (size_t)n * sizeof(float)))
+	if (array_grow((void **)a, cap, *count + 1, (size_t)n * sizeof(float)))
 		return nomem(sc);
 	memcpy(*a + (size_t)n * *count, val, (size_t)n * sizeof(float));
 	(*count)++;
