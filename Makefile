@@ -83,7 +83,7 @@ LIB_OBJS := $(filter-out $(MAIN_OBJ),$(patsubst %.c,$(BUILD)/obj/%.o,$(TOOL_C)) 
             $(patsubst %.cpp,$(BUILD)/obj/%.o,$(TOOL_CXX)))
 # the OpenImageIO module: the adapter and the core files it calls, as PIC
 PLUGIN      := $(BUILD)/lightable-oiio.so
-PLUGIN_OBJS := $(BUILD)/pic/tool/io/image_oiio.o $(BUILD)/pic/tool/core/error.o \
+PLUGIN_OBJS := $(BUILD)/pic/tool/io/image_oiio.o $(BUILD)/pic/tool/io/image_format.o $(BUILD)/pic/tool/core/error.o \
                $(BUILD)/pic/tool/core/image.o $(BUILD)/pic/tool/core/fsutil.o
 
 UNIT_SRC  := $(sort $(wildcard tests/unit/test_*.c))

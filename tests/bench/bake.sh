@@ -489,8 +489,8 @@ if [ -n "$PARTIAL" ]; then
 			echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
 			echo
 			echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
-			echo "*outputs* is the output probe after the raster: what is left to wait of OpenImageIO's"
-			echo "module, which loads on another thread from the command's start (cmd_bake.c)."
+			echo "*outputs*: after the trace, what is left to wait of OpenImageIO's module, which loads"
+			echo "on another thread from the command's start and only the write needs (cmd_bake.c)."
 			echo
 			fixed_header
 			for k in $PEERS_ONLY; do

@@ -572,9 +572,6 @@ int ao_bake(const struct mesh *m, const struct ao_options *opt, struct ao_result
 			  name);
 		goto cleanup;
 	}
-	/* before Embree's threads start: they would wait for the loader lock the caller's module loading holds */
-	if (opt->before_trace && opt->before_trace(opt->before_trace_ctx, err))
-		goto cleanup;
 	threads = opt->threads > 0 ? opt->threads : omp_get_num_procs();
 	ropt.threads = threads;
 	ropt.ignore_backfaces = opt->backfaces == AO_BACKFACES_IGNORE;

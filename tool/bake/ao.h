@@ -59,15 +59,6 @@ struct ao_options {
 	/* Called from the main thread now and then; done/total in tiles. */
 	void (*progress)(void *ctx, size_t done, size_t total);
 	void *progress_ctx;
-	/*
-	 * Called once, when the raster is built and before the ray scene and
-	 * the first ray (NULL = none): -1 ends the bake with its error.  bake
-	 * probes its outputs here, so OpenImageIO's module loads meanwhile;
-	 * Embree's threads, started by the scene, would wait for the dynamic
-	 * loader's lock that loading holds.
-	 */
-	int (*before_trace)(void *ctx, struct error *err);
-	void *before_trace_ctx;
 };
 
 struct ao_stats {

@@ -20,6 +20,7 @@
 #include "cli/warm_up.h"
 #include "core/clock.h"
 #include "core/fsutil.h"
+#include "io/image_format.h"
 #include "io/image_io.h"
 #include "io/mesh_io.h"
 
@@ -360,45 +361,23 @@ static int select_materials(const struct bake_args *a, const struct mesh *m, uin
 }
 
 /*
- * Before the bake: a 1x1 image of each output's channels and type written to
- * its temporary, so an extension or --type the format cannot hold fails now.
+ * Before anything else: each output's extension and --type checked against
+ * the formats' table (io/image_format.h), in C, so that a format that cannot
+ * hold them fails now without waiting for OpenImageIO's module, which keeps
+ * loading on another thread until the write needs it.
  */
-static int probe_outputs(const struct bake_args *a, const char *out_tmp, const char *bent_tmp,
-			 struct error *err)
+static int check_outputs(const struct bake_args *a, struct error *err)
 {
-	struct image probe;
-	struct image_write_options wopt;
-	int ret;
+	char ext[32];
+	enum pixel_type t;
 
-	memset(&wopt, 0, sizeof(wopt));
-	wopt.type = a->type;
-	if (image_alloc(&probe, 1, 1, 1, err))
+	image_format_extension(a->out_path, ext, sizeof(ext));
+	if (image_format_type(a->out_path, ext, a->type, 1, &t, err))
 		return -1;
-	ret = image_write_into(out_tmp, a->out_path, &probe, &wopt, err);
-	image_release(&probe);
-	if (ret || !a->bent_path || image_alloc(&probe, 1, 1, 3, err))
-		return ret;
-	ret = image_write_into(bent_tmp, a->bent_path, &probe, &wopt, err);
-	image_release(&probe);
-	return ret;
-}
-
-/* probe_outputs() as ao_options.before_trace: after the raster, before the first ray. */
-struct probe_ctx {
-	const struct bake_args *a;
-	const char *out_tmp, *bent_tmp;
-	int failed;		/* the probe failed: an output error, not the mesh's */
-	double seconds;		/* spent in it, with what was left of the module's loading */
-};
-
-static int probe_before_trace(void *ctx, struct error *err)
-{
-	struct probe_ctx *p = ctx;
-	double t0 = clock_age_seconds();
-
-	p->failed = probe_outputs(p->a, p->out_tmp, p->bent_tmp, err) != 0;
-	p->seconds = clock_age_seconds() - t0;
-	return p->failed ? -1 : 0;
+	if (!a->bent_path)
+		return 0;
+	image_format_extension(a->bent_path, ext, sizeof(ext));
+	return image_format_type(a->bent_path, ext, a->type, 3, &t, err);
 }
 
 /* Writes every output to its claimed temporary, then renames them all into place. */
@@ -455,7 +434,6 @@ static int bake_ao_main(int argc, char **argv)
 	struct image_write_options wopt;
 	uint8_t *sel = NULL;
 	double diag, t_start, t_load, t_claim, t_write;
-	struct probe_ctx probe = { 0 };
 	int rc, nmeta = 0, status = EXIT_OK;
 
 	memset(&m, 0, sizeof(m));
@@ -464,10 +442,12 @@ static int bake_ao_main(int argc, char **argv)
 	if (rc || a.help_shown)
 		return rc;
 
+	if (check_outputs(&a, &err))
+		return cli_fail(&err, EXIT_OUTPUT);
 	/*
-	 * OpenImageIO's module loads on another thread while the mesh loads
-	 * (io/image_io.h); probe_outputs below, the first image call, waits for
-	 * it, so the outputs are still claimed before the bake.
+	 * OpenImageIO's module loads on another thread while the mesh loads,
+	 * rasterises and is traced (io/image_io.h); the write, the first image
+	 * call, waits for what is left of it (-v's "outputs").
 	 */
 	cli_warm_up(a.ao.threads, 1);	/* bake writes an image */
 	t_start = clock_age_seconds();	/* start-up: with the worker threads' start */
@@ -486,8 +466,7 @@ static int bake_ao_main(int argc, char **argv)
 	}
 	/*
 	 * Claim the outputs now: an unwritable path fails before the bake, not
-	 * after.  Whether the format holds the type is probed after the raster,
-	 * before the first ray (probe_before_trace), once the module is loaded.
+	 * after (whether the format holds the type was checked above).
 	 */
 	if (fs_temp_sibling(a.out_path, out_tmp, sizeof(out_tmp), &err) ||
 	    (a.bent_path && fs_temp_sibling(a.bent_path, bent_tmp, sizeof(bent_tmp), &err))) {
@@ -504,16 +483,16 @@ static int bake_ao_main(int argc, char **argv)
 		a.ao.progress = show_progress;
 		a.ao.progress_ctx = &prog;
 	}
-	probe.a = &a;
-	probe.out_tmp = out_tmp;
-	probe.bent_tmp = bent_tmp;
-	a.ao.before_trace = probe_before_trace;
-	a.ao.before_trace_ctx = &probe;
 	if (ao_bake(&m, &a.ao, &res, &err)) {
-		status = cli_fail(&err, probe.failed ? EXIT_OUTPUT : EXIT_INPUT);
+		status = cli_fail(&err, EXIT_INPUT);
 		goto cleanup;
 	}
-	t_claim = probe.seconds;
+	t_claim = clock_age_seconds();
+	if (image_io_load(&err)) {	/* what is left of the module's loading, timed apart from the write */
+		status = cli_fail(&err, EXIT_OUTPUT);
+		goto cleanup;
+	}
+	t_claim = clock_age_seconds() - t_claim;
 	if (res.stats.overlap_skipped)
 		cli_warning("'%s': overlapping UV islands not searched for at %dx%d (more than 2^32 sample points)",
 			    a.mesh_path, a.ao.width, a.ao.height);

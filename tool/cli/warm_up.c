@@ -7,6 +7,7 @@
 #include "cli/warm_up.h"
 #include "core/build_id.h"
 #include "io/image_io.h"
+#include "scene/rays.h"
 
 void cli_warm_up(int threads, int images)
 {
@@ -17,6 +18,8 @@ void cli_warm_up(int threads, int images)
 	build_id();
 	#pragma omp parallel num_threads(threads) reduction(+ : i)
 	i++;	/* a region with a body: GCC drops an empty one */
-	if (images)
+	if (images) {
+		ray_warm_up(threads);	/* before the preload takes the loader's lock (scene/rays.h) */
 		image_io_preload();
+	}
 }

@@ -103,6 +103,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "image_format.h"
 #include "image_io.h"
 #include "image_io_plugin.h"
 #include "shim.hh"
@@ -438,54 +439,23 @@ int read_body(const char *path, const struct image_read_options *opt,
 	return 0;
 }
 
-/* Lower-case extension of path, without the dot; "" if none (".name" is a hidden file, not an extension). */
+/* Lower-case extension of path, without the dot; "" if none (io/image_format.h). */
 std::string extension_of(const char *path)
 {
-	const char *slash = strrchr(path, '/');
-	const char *base = slash ? slash + 1 : path;
-	const char *dot = strrchr(base, '.');
-	std::string ext = dot && dot != base ? dot + 1 : "";
+	char ext[32];
 
-	for (char &c : ext)
-		c = (char)tolower((unsigned char)c);
+	image_format_extension(path, ext, sizeof(ext));
 	return ext;
 }
 
-/* The file type for an extension and requested pixel type; -1 when not allowed. */
+/* The file type for an extension and requested pixel type (io/image_format.c's table); -1 when not allowed. */
 int output_type(const char *path, const std::string &ext, enum pixel_type want,
 		OIIO::TypeDesc *type, struct error *err)
 {
-	enum pixel_type t = want;
+	enum pixel_type t;
 
-	if (ext == "png") {
-		if (t == PIXEL_DEFAULT)
-			t = PIXEL_U16;
-		if (t != PIXEL_U8 && t != PIXEL_U16)
-			goto refuse;
-	} else if (ext == "tif" || ext == "tiff") {
-		if (t == PIXEL_DEFAULT)
-			t = PIXEL_U16;
-		if (t != PIXEL_U16 && t != PIXEL_FLOAT)
-			goto refuse;
-	} else if (ext == "exr") {
-		if (t == PIXEL_DEFAULT)
-			t = PIXEL_HALF;
-		if (t != PIXEL_HALF && t != PIXEL_FLOAT)
-			goto refuse;
-	} else if (ext == "tga") {
-		if (t == PIXEL_DEFAULT)
-			t = PIXEL_U8;
-		if (t != PIXEL_U8)
-			goto refuse;
-	} else if (ext.empty()) {
-		return error_set(err, ERR_INVALID,
-				 "cannot write '%s': no file extension to choose the format by (use .png, .tif, .tga or .exr)",
-				 path);
-	} else {
-		return error_set(err, ERR_INVALID,
-				 "cannot write '%s': unsupported output format '.%s' (use .png, .tif, .tga or .exr)",
-				 path, ext.c_str());
-	}
+	if (image_format_type(path, ext.c_str(), want, 0, &t, err))
+		return -1;
 	switch (t) {
 	case PIXEL_U8: *type = OIIO::TypeDesc::UINT8; break;
 	case PIXEL_U16: *type = OIIO::TypeDesc::UINT16; break;
@@ -493,9 +463,6 @@ int output_type(const char *path, const std::string &ext, enum pixel_type want,
 	default: *type = OIIO::TypeDesc::FLOAT; break;
 	}
 	return 0;
-refuse:
-	return error_set(err, ERR_INVALID, "cannot write '%s': .%s cannot hold %s pixels",
-			 path, ext.c_str(), pixel_type_name(t));
 }
 
 /*
@@ -596,14 +563,10 @@ int plan_output(const char *name, const std::string &ext, const struct image *im
 
 	if (!img || !img->data || img->width <= 0 || img->height <= 0 || img->channels <= 0)
 		return error_set(err, ERR_INVALID, "cannot write '%s': empty image", name);
-	if (output_type(name, ext, o->type, &type, err))
+	enum pixel_type t;
+	if (image_format_type(name, ext.c_str(), o->type, img->channels, &t, err) ||
+	    output_type(name, ext, t, &type, err))
 		return -1;
-	if (ext == "png" && img->channels > 4)
-		return error_set(err, ERR_INVALID, "cannot write '%s': PNG holds 1 to 4 channels, not %d",
-				 name, img->channels);
-	if (tga && (img->channels == 2 || img->channels > 4))
-		return error_set(err, ERR_INVALID, "cannot write '%s': TGA holds 1, 3 or 4 channels, not %d",
-				 name, img->channels);
 
 	OIIO::ImageSpec spec(img->width, img->height, img->channels, type);
 	/* grey is "Y" (EXR would otherwise call two channels R, G and lose the alpha) */

@@ -262,3 +262,40 @@ struct vec3 ray_offset_origin(const double p[3], struct vec3 n, float magnitude)
 	}
 	return o;
 }
+
+void ray_warm_up(int threads)
+{
+	/* enough triangles that Embree builds in parallel: it starts its workers for that */
+	enum { N = 8192 };
+	char config[64];
+	RTCDevice d;
+	RTCScene s;
+	RTCGeometry g;
+	float *vb;
+	unsigned *ib, i;
+
+	snprintf(config, sizeof(config), "threads=%d", threads > 0 ? threads : 0);
+	d = rtcNewDevice(config);
+	if (!d)
+		return;	/* the bake's own device creation will say why */
+	s = rtcNewScene(d);
+	g = rtcNewGeometry(d, RTC_GEOMETRY_TYPE_TRIANGLE);
+	vb = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 3 * N);
+	ib = rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), N);
+	if (vb && ib) {
+		for (i = 0; i < N; i++) {	/* a row of unit right triangles along x */
+			float *v = vb + 9 * i;
+
+			v[0] = (float)i, v[1] = 0.0f, v[2] = 0.0f;
+			v[3] = (float)i + 1.0f, v[4] = 0.0f, v[5] = 0.0f;
+			v[6] = (float)i, v[7] = 1.0f, v[8] = 0.0f;
+			ib[3 * i] = 3 * i, ib[3 * i + 1] = 3 * i + 1, ib[3 * i + 2] = 3 * i + 2;
+		}
+		rtcCommitGeometry(g);
+		rtcAttachGeometry(s, g);
+		rtcCommitScene(s);
+	}
+	rtcReleaseGeometry(g);
+	rtcReleaseScene(s);
+	rtcReleaseDevice(d);
+}

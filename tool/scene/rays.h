@@ -53,6 +53,16 @@ struct ray_scene {
 int ray_scene_init(struct ray_scene *rs, const struct mesh *m,
 		   const struct ray_scene_options *opt, struct error *err);
 void ray_scene_release(struct ray_scene *rs);
+
+/*
+ * Starts Embree's worker threads (and its allocator) now, by building and
+ * dropping a small scene, for a command about to load OpenImageIO's module
+ * on another thread (cli/warm_up.c): a thread started while that loading
+ * holds the dynamic loader's lock waits for all of it, so a scene built
+ * then stalled for the module's whole load (0.17 to 0.30 s on Sergei).
+ * The workers stay for the process.  threads as ray_options.threads.
+ */
+void ray_warm_up(int threads);
 /* Sets the alpha test (before tracing); tris and ctx must outlive the scene's use. */
 void ray_scene_set_alpha_test(struct ray_scene *rs, const uint8_t *tris, ray_alpha_fn fn,
 			      const void *ctx);
