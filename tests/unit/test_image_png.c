@@ -274,21 +274,6 @@ static void real_pngs_match_openimageio(void)
 	CHECK(bad == 0);
 }
 
-/* Writes n bytes of buf to scratch/name. */
-static const char *write_bytes(const char *name, const unsigned char *buf, size_t n)
-{
-	static char path[600];
-	FILE *f;
-
-	snprintf(path, sizeof(path), "%s/%s", scratch, name);
-	f = fopen(path, "wb");
-	if (!f)
-		return NULL;
-	fwrite(buf, 1, n, f);
-	fclose(f);
-	return path;
-}
-
 static void errors_name_the_file(void)
 {
 	struct variant v = { PNG_COLOR_TYPE_RGB, 8, 0, 0, GAMA22 };
@@ -314,7 +299,7 @@ static void errors_name_the_file(void)
 	{
 		struct error err = ERROR_INIT;
 
-		p = write_bytes("cut.png", buf, n / 2);
+		p = scratch_bytes("cut.png", buf, n / 2);
 		CHECK(image_read_8bit(p, NULL, &img8, &img, NULL, &err) == -1);
 		snprintf(msg, sizeof(msg), "cannot read '%s': truncated file (chunk IDAT runs past the end)", p);
 		CHECK(err.code == ERR_FORMAT && !strcmp(err.msg, msg));
@@ -324,7 +309,7 @@ static void errors_name_the_file(void)
 		struct error err = ERROR_INIT;
 
 		buf[n - 20] ^= 0x10;	/* inside the IDAT data (IEND is the last 12 bytes) */
-		p = write_bytes("flip.png", buf, n);
+		p = scratch_bytes("flip.png", buf, n);
 		CHECK(image_read_8bit(p, NULL, &img8, &img, NULL, &err) == -1);
 		snprintf(msg, sizeof(msg), "cannot read '%s': corrupt file (chunk IDAT fails its CRC)", p);
 		CHECK(err.code == ERR_FORMAT && !strcmp(err.msg, msg));
@@ -333,7 +318,7 @@ static void errors_name_the_file(void)
 	{
 		struct error err = ERROR_INIT;
 
-		p = write_bytes("short.png", buf, 8);	/* the signature and nothing else */
+		p = scratch_bytes("short.png", buf, 8);	/* the signature and nothing else */
 		CHECK(image_read_8bit(p, NULL, &img8, &img, NULL, &err) == -1);
 		snprintf(msg, sizeof(msg), "cannot read '%s': truncated file (no IEND chunk)", p);
 		CHECK(err.code == ERR_FORMAT && !strcmp(err.msg, msg));
@@ -341,7 +326,7 @@ static void errors_name_the_file(void)
 	{
 		struct error err = ERROR_INIT;
 
-		p = write_bytes("text.png", (const unsigned char *)"not a picture\n", 14);
+		p = scratch_bytes("text.png", (const unsigned char *)"not a picture\n", 14);
 		CHECK(image_png_read_8bit(p, NULL, &img8, &img, NULL, &err) == -1);
 		snprintf(msg, sizeof(msg), "cannot read '%s': not a PNG file", p);
 		CHECK(err.code == ERR_FORMAT && !strcmp(err.msg, msg));
@@ -357,7 +342,7 @@ static void errors_name_the_file(void)
 	{
 		struct error err = ERROR_INIT;
 
-		p = write_bytes("big.png", buf, n);
+		p = scratch_bytes("big.png", buf, n);
 		opt.max_pixels = 32 * 32 - 1;
 		CHECK(image_read_8bit(p, &opt, &img8, &img, NULL, &err) == -1);
 		snprintf(msg, sizeof(msg), "'%s' is 32x32 pixels, above the limit of 1023 pixels (--max-pixels)", p);

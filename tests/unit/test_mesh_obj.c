@@ -12,16 +12,14 @@
  * materials) and the four real OBJs under $LIGHTABLE_TEST_DATA (skipped
  * without it).
  */
-#include <errno.h>
 #include <inttypes.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include <sys/stat.h>
 #include "io/mesh_io.h"
 #include "test.h"
+#include "scratch.h"
 #include "test_data.h"
 
-#define DIR "test_mesh_obj.d"
 
 struct digest {
 	const char *name;
@@ -116,22 +114,6 @@ static void expect_digest(const char *path, const struct digest *e)
 	mesh_release(&m);
 }
 
-static void write_text(const char *name, const char *text)
-{
-	char path[256];
-	FILE *f;
-
-	mkdir(DIR, 0755);
-	snprintf(path, sizeof(path), DIR "/%s", name);
-	f = fopen(path, "wb");
-	if (!f) {
-		fprintf(stderr, "cannot write '%s': %s\n", path, strerror(errno));
-		exit(2);
-	}
-	fputs(text, f);
-	fclose(f);
-}
-
 /* The small OBJs: each line of test_mesh_io.c's features, several per file. */
 static const struct { const char *name, *text; } small[] = {
 	{ "fan.obj",
@@ -184,15 +166,16 @@ static void test_small(void)
 	static const struct digest expect[] = {
 #include "test_mesh_obj_small.inc"
 	};
-	char path[256];
-
-	write_text("fan.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nmap_Kd -s 2 2 1 b.png\n");
+	scratch_open("lt_mesh_obj");
+	scratch_file("fan.mtl", "newmtl red\nKd 1 0 0\nnewmtl blue\nmap_Kd -s 2 2 1 b.png\n");
 	for (size_t i = 0; i < sizeof(small) / sizeof(small[0]); i++) {
-		write_text(small[i].name, small[i].text);
-		snprintf(path, sizeof(path), DIR "/%s", small[i].name);
-		CHECK(!strcmp(expect[i].name, small[i].name));
-		expect_digest(path, &expect[i]);
+		const char *path = scratch_file(small[i].name, small[i].text);
+
+		CHECK(path != NULL && !strcmp(expect[i].name, small[i].name));
+		if (path)
+			expect_digest(path, &expect[i]);
 	}
+	scratch_close();
 }
 
 static void test_real(void)
@@ -253,8 +236,9 @@ static void test_numbers_round_like_strtof(void)
 	}
 	for (int i = 0; i + 2 < N; i += 3)
 		at += (size_t)snprintf(text + at, sizeof(text) - at, "f %d %d %d\n", i + 1, i + 2, i + 3);
-	write_text("numbers.obj", text);
-	CHECK_OK(mesh_read(DIR "/numbers.obj", &m, &err), &err);
+	scratch_open("lt_mesh_obj");
+	CHECK_OK(mesh_read(scratch_file("numbers.obj", text), &m, &err), &err);
+	scratch_close();
 	if (err.code)
 		return;
 	CHECK(m.nverts == N);
