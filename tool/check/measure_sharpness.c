@@ -235,53 +235,207 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	return 0;
 }
 
+/*
+ * The band pass, the resampling search and its local confirmation, and the
+ * blur part along each axis: what every reading of a map starts from.
+ * bands and rc are the caller's to release, also on failure.
+ */
+static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *mask, int tile,
+		   const char *what, struct band_energy *bands, struct resampling_collect **rc,
+		   struct resampling_result *rs, double blur[2], struct error *err)
+{
+	struct band_energy_request req = { BAND_MAX, tile, resampling_collect_row, NULL, 0 };
+	double total = 0.0;
+	int b;
+
+	memset(bands, 0, sizeof(*bands));
+	*rc = resampling_collect_new(planes[0].w, planes[0].h, nplanes, err);
+	if (!*rc)
+		return -1;
+	req.row_ctx = *rc;
+	req.row_align = resampling_collect_align(*rc);
+	if (band_energy_measure(planes, nplanes, mask, &req, bands, err) ||
+	    scan_error(bands, what, err))
+		return -1;
+	if (bands->nbands < REFERENCE_BAND + 1)
+		return error_set(err, ERR_FORMAT, "cannot measure %s: the mask's islands are too small "
+				 "(too few texels at 1/%d of the map's resolution)", what,
+				 1 << bands->nbands);
+	for (b = 0; b <= REFERENCE_BAND; b++)
+		total += bands->energy[b];
+	/* flat: nothing above float rounding of the mean level */
+	if (!(total > 1e-12 * (bands->mean * bands->mean + 1e-12)))
+		return error_set(err, ERR_FORMAT, "cannot measure %s: the map is flat", what);
+	blur[0] = blur_resolution(bands->energy_u, bands->nbands);
+	blur[1] = blur_resolution(bands->energy_v, bands->nbands);
+	if (resampling_detect(*rc, &planes[0], mask, rs, err) ||
+	    confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], err) ||
+	    confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], err))
+		return -1;
+	return 0;
+}
+
+/*
+ * The lines of a map of n lines enlarged from ax->source along one axis
+ * that show the source's own lines, one per source line, into lines[];
+ * returns how many.  Replication: the first line of each run of copies
+ * (line i starts source texel floor((i m + p) / n) when (i m + p) mod n <
+ * m, the fitted phase p), every one a source line exactly.  Interpolation
+ * with texel centres aligned (resampling.h): line i's centre falls on
+ * source coordinate (i + 1/2) m / n - 1/2, so source line j is nearest to
+ * line round((j + 1/2) n / m - 1/2), at most m / (2 n) of a source texel
+ * away (0 at odd integer factors), which an interpolating kernel (triangle,
+ * Catmull-Rom, Lanczos) passes nearly unchanged.  Picking lines is no
+ * filter: unlike reducing the map back (docs/measurements.md, dropped),
+ * it leaves the other axis's spectrum as the source had it.
+ */
+static int source_lines(const struct resampling_axis *ax, int n, int *lines)
+{
+	int m = ax->source, k = 0, i, j;
+
+	if (ax->nearest) {
+		for (i = 0; i < n; i++)
+			if (i == 0 || ((long long)i * m + ax->phase) % n < m)
+				lines[k++] = i;
+		return k;
+	}
+	for (j = 0; j < m; j++) {
+		i = (int)lround((j + 0.5) * n / m - 0.5);
+		lines[k++] = plane_clampi(i, 0, n - 1);
+	}
+	return k;
+}
+
+/*
+ * The map with only the lines along axis a that source_lines picks (its
+ * planes read buf; mask NULL when the map has none): the map as it was
+ * before that axis was enlarged.  Fails only out of memory.
+ */
+static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *mask, int a,
+		    const struct resampling_axis *ax, struct plane_src *out, float **buf,
+		    uint8_t **dmask, struct error *err)
+{
+	int w = planes[0].w, h = planes[0].h, n = a ? h : w, ch = planes[0].plane ? 1 : 3;
+	int *lines = malloc((size_t)n * sizeof(int)), k, i, x, y, dw, dh, c;
+
+	*buf = NULL;
+	*dmask = NULL;
+	if (!lines)
+		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
+	k = source_lines(ax, n, lines);
+	dw = a ? w : k;
+	dh = a ? k : h;
+	*buf = malloc((size_t)dw * (size_t)dh * (size_t)ch * sizeof(float));
+	*dmask = mask ? malloc((size_t)dw * (size_t)dh) : NULL;
+	if (!*buf || (mask && !*dmask)) {
+		free(lines);
+		free(*buf);
+		free(*dmask);
+		*buf = NULL;
+		*dmask = NULL;
+		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
+	}
+	for (y = 0; y < dh; y++)
+		for (x = 0; x < dw; x++) {
+			size_t from = (size_t)(a ? lines[y] : y) * (size_t)w + (size_t)(a ? x : lines[x]);
+			size_t to = (size_t)y * (size_t)dw + (size_t)x;
+			const float *src = planes[0].plane ? planes[0].plane : planes[0].xyz;
+
+			for (c = 0; c < ch; c++)
+				(*buf)[to * ch + c] = src[from * ch + c];
+			if (mask)
+				(*dmask)[to] = mask[from];
+		}
+	for (i = 0; i < nplanes; i++) {
+		out[i] = planes[i];
+		out[i].plane = planes[i].plane ? *buf : NULL;
+		out[i].xyz = planes[i].plane ? NULL : *buf;
+		out[i].w = dw;
+		out[i].h = dh;
+	}
+	free(lines);
+	return 0;
+}
+
+/*
+ * Axis o (the other one) of a map enlarged along axis a read on the map
+ * decimated back along a (decimate): there neither its DCT votes nor its
+ * tiles see the enlargement's copies of lines (a 4x replication along v
+ * leaves 1 in 4 rows independent: a decal's edges then confirm false u
+ * sources, the WaterBottle's 52 of 256), and its octaves span the source's
+ * whole spectrum along a, so no share of it has to be assumed
+ * (across_enlarged).  *done is 0 when the decimated map is too small or
+ * cannot be read (its mask's islands too small): the caller keeps the
+ * full map's reading.  Fails only out of memory.
+ */
+static int reread_decimated(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+			    int a, const struct resampling_axis *ax, const char *what,
+			    struct resampling_axis *axis_o, double *blur_o, int *done,
+			    struct error *err)
+{
+	struct plane_src dec[2];
+	struct band_energy bands;
+	struct resampling_collect *rc = NULL;
+	struct resampling_result rs;
+	struct error local = ERROR_INIT;
+	double blur[2];
+	float *buf;
+	uint8_t *dmask;
+	int ret;
+
+	*done = 0;
+	if (ax->source < MIN_MAP_SIZE)
+		return 0;
+	if (decimate(planes, nplanes, mask, a, ax, dec, &buf, &dmask, err))
+		return -1;
+	ret = analyse(dec, nplanes, dmask, 0, what, &bands, &rc, &rs, blur, &local);
+	band_energy_release(&bands);
+	resampling_collect_free(rc);
+	free(buf);
+	free(dmask);
+	if (ret && local.code == ERR_NOMEM) {
+		*err = local;
+		return -1;
+	}
+	if (!ret) {
+		*axis_o = a ? rs.u : rs.v;
+		*blur_o = blur[!a];
+		*done = 1;
+	}
+	return 0;
+}
+
 static int sharpness_of_planes(const struct plane_src *planes, int nplanes, const uint8_t *mask,
 			       int tile, const char *what, struct sharpness_result *out,
 			       struct sharpness_tiles *tiles, struct error *err)
 {
 	struct band_energy bands;
-	struct band_energy_request req = { BAND_MAX, tile, resampling_collect_row, NULL, 0 };
-	struct resampling_collect *rc = resampling_collect_new(planes[0].w, planes[0].h, nplanes, err);
-	struct resampling_result rs;
-	double total = 0.0, blur_u, blur_v;
-	int b, ret = -1;
+	struct resampling_collect *rc = NULL;
+	struct resampling_result rs, full;
+	double blur[2];
+	int b, done, ret = -1;
 
-	memset(&bands, 0, sizeof(bands));
-	if (!rc)
-		return -1;
-	req.row_ctx = rc;
-	req.row_align = resampling_collect_align(rc);
-	if (band_energy_measure(planes, nplanes, mask, &req, &bands, err) ||
-	    scan_error(&bands, what, err))
+	if (analyse(planes, nplanes, mask, tile, what, &bands, &rc, &rs, blur, err))
 		goto cleanup;
-	if (bands.nbands < REFERENCE_BAND + 1) {
-		error_set(err, ERR_FORMAT, "cannot measure %s: the mask's islands are too small "
-			  "(too few texels at 1/%d of the map's resolution)", what, 1 << bands.nbands);
-		goto cleanup;
+	full = rs;
+	if (full.v.detected) {
+		if (reread_decimated(planes, nplanes, mask, 1, &full.v, what, &rs.u, &blur[0], &done, err))
+			goto cleanup;
+		if (!done && !rs.u.detected)
+			blur[0] = across_enlarged(bands.energy_u, bands.nbands, full.v.resolution);
 	}
-	for (b = 0; b <= REFERENCE_BAND; b++)
-		total += bands.energy[b];
-	/* flat: nothing above float rounding of the mean level */
-	if (!(total > 1e-12 * (bands.mean * bands.mean + 1e-12))) {
-		error_set(err, ERR_FORMAT, "cannot measure %s: the map is flat", what);
-		goto cleanup;
+	if (full.u.detected) {
+		if (reread_decimated(planes, nplanes, mask, 0, &full.u, what, &rs.v, &blur[1], &done, err))
+			goto cleanup;
+		if (!done && !rs.v.detected)
+			blur[1] = across_enlarged(bands.energy_v, bands.nbands, full.u.resolution);
 	}
-	blur_u = blur_resolution(bands.energy_u, bands.nbands);
-	blur_v = blur_resolution(bands.energy_v, bands.nbands);
-	if (resampling_detect(rc, &planes[0], mask, &rs, err) ||
-	    confirm_locally(&planes[0], mask, &rs.u, 0, blur_u, err) ||
-	    confirm_locally(&planes[0], mask, &rs.v, 1, blur_v, err))
-		goto cleanup;
-	if (rs.u.detected && !rs.v.detected)
-		blur_v = across_enlarged(bands.energy_v, bands.nbands, rs.u.resolution);
-	if (rs.v.detected && !rs.u.detected)
-		blur_u = across_enlarged(bands.energy_u, bands.nbands, rs.v.resolution);
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)
 		out->band_energy[b] = b < bands.nbands ? bands.energy[b] : 0.0;
 	out->blockiness = bands.blockiness;
-	set_axis(out, 0, &rs.u, blur_u);
-	set_axis(out, 1, &rs.v, blur_v);
+	set_axis(out, 0, &rs.u, blur[0]);
+	set_axis(out, 1, &rs.v, blur[1]);
 	out->effective_resolution = fmin(out->effective_resolution_uv[0], out->effective_resolution_uv[1]);
 	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, tiles, err))
 		goto cleanup;

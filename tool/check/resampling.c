@@ -281,7 +281,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 {
 	int lo = n / MIN_FACTOR_DIV, hi = n - n / MAX_DIV, known = 0, total = 0, i, m, best_m = -1;
 	long long *cls, best_wrong = 0;
-	int best_mdist = 0;
+	int best_mdist = 0, best_phase = 0;
 	double tn;
 
 	for (i = 1; i < n; i++) {
@@ -310,7 +310,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 		return;		/* the DCT part still looks */
 	for (m = lo; m <= hi; m++) {
 		long long *rep = cls, *kn = cls + n + 1, best_in = -1, best_kin = 0;
-		int p, r, w = n - m, dist, best_dist = n;
+		int p, r, w = n - m, dist, best_dist = n, best_p = 0;
 
 		memset(cls, 0, 2 * ((size_t)n + 1) * sizeof(long long));
 		for (i = 1, r = m % n; i < n; i++, r = (r + m) % n) {
@@ -339,6 +339,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 				best_in = in;
 				best_kin = kin;
 				best_dist = dist;
+				best_p = p;
 			}
 		}
 		if (best_kin >= REPEAT_MIN_LINES && best_in >= REPEAT_FIT * best_kin &&
@@ -351,6 +352,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 				best_m = m;
 				best_wrong = wrong;
 				best_mdist = best_dist;
+				best_phase = best_p;
 			}
 		}
 	}
@@ -359,6 +361,7 @@ static void judge_repeats(const unsigned *same, const unsigned *pairs, int n, st
 		return;
 	a->detected = 1;
 	a->nearest = 1;
+	a->phase = best_phase;
 	a->source = best_m;
 	a->resolution = (double)best_m / n;
 	a->score = 1.0;

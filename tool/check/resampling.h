@@ -43,6 +43,7 @@
 struct resampling_axis {
 	int detected;		/* 1: enlarged along this axis */
 	int nearest;		/* found by repeats (pixel replication) */
+	int phase;		/* nearest: line i shows source texel floor((i source + phase) / size) */
 	int source;		/* the size it was enlarged from, in texels */
 	double resolution;	/* source / size (1 when not detected) */
 	double score;		/* the share of sign inversions (2p - 1) at the source index */
