@@ -199,50 +199,32 @@ cleanup:
 #define CONFIRM_TILE 64
 #define CONFIRM_SHARE 0.55
 
-/*
- * Whether CONFIRM_SHARE of the tiles that can be judged show a candidate;
- * with none judged, 'none' (a restricted test that cannot judge a tile
- * leaves the answer to the unrestricted one).
- */
-static int tiles_show(const signed char *s, size_t nt, int none)
-{
-	size_t t;
-	int judged = 0, yes = 0;
-
-	for (t = 0; t < nt; t++) {
-		judged += s[t] >= 0;
-		yes += s[t] > 0;
-	}
-	return judged > 0 ? yes >= CONFIRM_SHARE * judged : none;
-}
-
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
-			   struct resampling_axis *ax, int a, double blur, const uint8_t *keep,
-			   struct error *err)
+			   struct resampling_axis *ax, int a, double blur, struct error *err)
 {
 	int nx = (plane0->w + CONFIRM_TILE - 1) / CONFIRM_TILE, ny = (plane0->h + CONFIRM_TILE - 1) / CONFIRM_TILE;
-	size_t nt = (size_t)nx * (size_t)ny, per = nt * (size_t)ax->ncand;
 	signed char *shows;
-	int i, pass;
+	int t, i, judged, yes;
 
 	if (!ax->detected || ax->nearest)
 		return 0;
-	shows = malloc(per * (keep ? 2 : 1));
+	shows = malloc((size_t)nx * (size_t)ny * (size_t)ax->ncand);
 	if (!shows)
 		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, NULL, shows, err) ||
-	    (keep && resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, keep,
-						 shows + per, err))) {
+	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, shows, err)) {
 		free(shows);
 		return -1;
 	}
 	/* the first candidate that shows locally is the source (resampling_take) */
 	for (i = 0; i < ax->ncand; i++) {
+		const signed char *s = shows + (size_t)i * (size_t)nx * (size_t)ny;
+
 		resampling_take(ax, i, a ? plane0->h : plane0->w);
-		pass = blur >= 0.5 * ax->resolution && tiles_show(shows + (size_t)i * nt, nt, 0);
-		if (pass && keep)
-			pass = tiles_show(shows + per + (size_t)i * nt, nt, 1);
-		if (pass)
+		for (t = 0, judged = 0, yes = 0; t < nx * ny; t++) {
+			judged += s[t] >= 0;
+			yes += s[t] > 0;
+		}
+		if (judged > 0 && yes >= CONFIRM_SHARE * judged && blur >= 0.5 * ax->resolution)
 			break;
 	}
 	free(shows);
@@ -285,26 +267,32 @@ static int source_lines(const struct resampling_axis *ax, int n, int *lines)
 }
 
 /*
- * The band pass, the resampling search and its local confirmation, and the
- * blur part along each axis: what every reading of a map starts from.
- * bands and rc are the caller's to release, also on failure.
+ * The band pass, the blur part along each axis and, unless 'resample' is
+ * 0, the resampling search, its candidates confirmed locally when
+ * 'confirm' is set: what every reading of a map starts from.  bands and
+ * rc are the caller's to release, also on failure.
  */
 static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *mask, int tile,
-		   int restrict_lines, const char *what, struct band_energy *bands,
+		   int resample, int confirm, const char *what, struct band_energy *bands,
 		   struct resampling_collect **rc, struct resampling_result *rs, double blur[2],
 		   struct error *err)
 {
-	struct band_energy_request req = { BAND_MAX, tile, resampling_collect_row, NULL, 0 };
-	struct resampling_result found;
+	struct band_energy_request req = { BAND_MAX, tile, NULL, NULL, 0 };
 	double total = 0.0;
-	int a, b;
+	int b;
 
 	memset(bands, 0, sizeof(*bands));
-	*rc = resampling_collect_new(planes[0].w, planes[0].h, nplanes, err);
-	if (!*rc)
-		return -1;
-	req.row_ctx = *rc;
-	req.row_align = resampling_collect_align(*rc);
+	memset(rs, 0, sizeof(*rs));
+	rs->u.resolution = rs->v.resolution = 1.0;
+	*rc = NULL;
+	if (resample) {
+		*rc = resampling_collect_new(planes[0].w, planes[0].h, nplanes, err);
+		if (!*rc)
+			return -1;
+		req.row_fn = resampling_collect_row;
+		req.row_ctx = *rc;
+		req.row_align = resampling_collect_align(*rc);
+	}
 	if (band_energy_measure(planes, nplanes, mask, &req, bands, err) ||
 	    scan_error(bands, what, err))
 		return -1;
@@ -319,48 +307,12 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		return error_set(err, ERR_FORMAT, "cannot measure %s: the map is flat", what);
 	blur[0] = blur_resolution(bands->energy_u, bands->nbands);
 	blur[1] = blur_resolution(bands->energy_v, bands->nbands);
-	if (resampling_detect(*rc, &planes[0], mask, rs, err))
+	if (resample && resampling_detect(*rc, &planes[0], mask, rs, err))
 		return -1;
-	found = *rs;
-	if (confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], NULL, err) ||
-	    confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], NULL, err))
+	if (resample && confirm &&
+	    (confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], err) ||
+	     confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], err)))
 		return -1;
-	if (!restrict_lines)
-		return 0;
-	/*
-	 * An axis enlarged across the other copies (replication) or blends
-	 * (interpolation) the other's lines: a tile of 64 lines enlarged 4x
-	 * holds 16 independent ones, and a decal's edge then keeps a false
-	 * mirror's phase over 64 (the WaterBottle's 52 of 256 in u under a v
-	 * replication).  A candidate must also show on the source's own lines
-	 * alone (source_lines), one per source line.
-	 */
-	for (a = 0; a < 2; a++) {
-		const struct resampling_axis *other = a ? &rs->u : &rs->v;
-		int n = a ? planes[0].w : planes[0].h;
-		struct resampling_axis *ax = a ? &rs->v : &rs->u;
-		uint8_t *keep;
-		int *lines, k, i;
-
-		if (!other->detected || !ax->detected || ax->nearest)
-			continue;
-		keep = calloc((size_t)n, 1);
-		lines = malloc((size_t)n * sizeof(int));
-		if (!keep || !lines) {
-			free(keep);
-			free(lines);
-			return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-		}
-		k = source_lines(other, n, lines);
-		for (i = 0; i < k; i++)
-			keep[lines[i]] = 1;
-		*ax = a ? found.v : found.u;
-		i = confirm_locally(&planes[0], mask, ax, a, blur[a], keep, err);
-		free(keep);
-		free(lines);
-		if (i)
-			return -1;
-	}
 	return 0;
 }
 
@@ -416,18 +368,25 @@ static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *
 }
 
 /*
- * The blur part along axis o (the other one) of a map enlarged along axis
- * a, read on the map decimated back along a (decimate): its octaves along
- * o then span the source's whole spectrum along a, as the source's did,
- * so no share of it has to be assumed (across_enlarged, which assumes a
- * spectrum flat along a: the real maps' fall, and it read the WaterBottle's
- * v-only enlargements 0.53 to 0.89 in u).  *done is 0 when the decimated
- * map is too small or cannot be read (its mask's islands too small): the
- * caller falls back on across_enlarged.  Fails only out of memory.
+ * Axis o (the other one) of a map enlarged along axis a, read on the map
+ * decimated back along a (decimate): its sources (the DCT's candidates,
+ * unconfirmed: a decimated map is too short along a for CONFIRM_TILE
+ * tiles) and its blur part.  The enlargement along a repeats (replication)
+ * or blends (interpolation) the lines across o, and the DCT along o of the
+ * full map then allows sources the source's own lines do not (a decal's
+ * 52 of 256 under the WaterBottle's 4x v replication, sergei's 107 to 123
+ * under skin.tga's 3x and 4x).  And along o the octaves of the decimated
+ * map span the source's whole spectrum along a, as the source's did, so
+ * no share of it has to be assumed (across_enlarged assumes a spectrum
+ * flat along a; the real maps' fall, and it read the WaterBottle's v-only
+ * enlargements 0.53 to 0.89 in u).  *done is 0 when the decimated map is
+ * too small or cannot be read (its mask's islands too small): the caller
+ * keeps the full map's reading.  Fails only out of memory.
  */
-static int blur_decimated(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+static int read_decimated(const struct plane_src *planes, int nplanes, const uint8_t *mask,
 			  int a, const struct resampling_axis *ax, const char *what,
-			  double *blur_o, int *done, struct error *err)
+			  struct resampling_axis *axis_o, double *blur_o, int *done,
+			  struct error *err)
 {
 	struct plane_src dec[2];
 	struct band_energy bands;
@@ -444,7 +403,7 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
 		return 0;
 	if (decimate(planes, nplanes, mask, a, ax, dec, &buf, &dmask, err))
 		return -1;
-	ret = analyse(dec, nplanes, dmask, 0, 0, what, &bands, &rc, &rs, blur, &local);
+	ret = analyse(dec, nplanes, dmask, 0, 0, 0, what, &bands, &rc, &rs, blur, &local);
 	band_energy_release(&bands);
 	resampling_collect_free(rc);
 	free(buf);
@@ -454,6 +413,7 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
 		return -1;
 	}
 	if (!ret) {
+		*axis_o = a ? rs.u : rs.v;
 		*blur_o = blur[!a];
 		*done = 1;
 	}
@@ -467,22 +427,26 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	struct band_energy bands;
 	struct resampling_collect *rc = NULL;
 	struct resampling_result rs;
-	double blur[2];
+	double blur[2], blur_o;
 	int a, b, done, ret = -1;
 
-	if (analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, err))
+	if (analyse(planes, nplanes, mask, tile, 1, 1, what, &bands, &rc, &rs, blur, err))
 		goto cleanup;
-	/* an axis not enlarged, across one that is: its blur part on the source's lines */
+	/*
+	 * An axis across one found enlarged: its sources from the source's
+	 * lines (read_decimated), confirmed in the full map's tiles; unless
+	 * one is, its blur part on the source's lines too.
+	 */
 	for (a = 0; a < 2; a++) {
 		const struct resampling_axis *other = a ? &rs.u : &rs.v;
+		struct resampling_axis *ax = a ? &rs.v : &rs.u, dec;
 
-		if (!other->detected || (a ? rs.v.detected : rs.u.detected))
+		if (!other->detected || ax->detected)
 			continue;
-		if (blur_decimated(planes, nplanes, mask, !a, other, what, &blur[a], &done, err))
+		if (read_decimated(planes, nplanes, mask, !a, other, what, &dec, &blur_o, &done, err))
 			goto cleanup;
-		if (!done)
-			blur[a] = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
-						  other->resolution);
+		blur[a] = done ? blur_o : across_enlarged(a ? bands.energy_v : bands.energy_u,
+							  bands.nbands, other->resolution);
 	}
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)

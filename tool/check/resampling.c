@@ -534,8 +534,8 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
  * tile line are gathered once for all of them.
  */
 static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
-		     const double *f0, int nf, int a, int tile, int nx, int ny, const uint8_t *keep,
-		     signed char *out, struct error *err)
+		     const double *f0, int nf, int a, int tile, int nx, int ny, signed char *out,
+		     struct error *err)
 {
 	int w = plane0->w, h = plane0->h, t, i;
 	size_t nt = (size_t)nx * (size_t)ny;
@@ -549,7 +549,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	for (t = 0; t < nx * ny; t++) {
 		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, j, c;
 		int x1 = x0 + tile < w ? x0 + tile : w, y1 = y0 + tile < h ? y0 + tile : h;
-		double acc[2 * RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
+		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
 		float line[256];
 
 		memset(acc, 0, sizeof(acc));
@@ -560,8 +560,6 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		for (j = 0; j < tile; j++) {
 			int full = 1, ii;
 
-			if (keep && !keep[a ? x0 + j : y0 + j])
-				continue;
 			for (ii = 0; ii < tile && full; ii++) {
 				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
 
@@ -605,49 +603,17 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 {
 	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
 
-	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, nx, ny, NULL, out, err);
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, nx, ny, out, err);
 }
-
-/*
- * A control beside each candidate: lines that are all alike (a decal's
- * straight edge across the tile, flat paint beside it) keep one phase at
- * every frequency, so coherence at the candidate proves nothing there.
- * The control sits CONTROL_BINS bins away (beyond the three bins read
- * and the Hann window's two-bin main lobe), where an enlargement's mirror
- * pairs do not line up; a tile coherent at both cannot tell and is left
- * out (-1).  Measured (docs/measurements.md): the WaterBottle's false 52
- * of 256 showed in 9 of 16 tiles, every one of them coherent at its
- * control too.
- */
-#define CONTROL_BINS 4
 
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
 				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-				const uint8_t *keep, signed char *out, struct error *err)
+				signed char *out, struct error *err)
 {
-	double f0[2 * RESAMPLING_MAX_CANDIDATES] = { 0 };
-	size_t nt = (size_t)nx * (size_t)ny, t;
-	int nc = axis->ncand, i;
-	signed char *all = malloc(2 * (size_t)nc * nt);
+	double f0[RESAMPLING_MAX_CANDIDATES];
+	int i;
 
-	if (!all)
-		return error_set(err, ERR_NOMEM, "out of memory looking for resampling");
-	for (i = 0; i < nc; i++) {
-		double d = (double)CONTROL_BINS / tile;
-
+	for (i = 0; i < axis->ncand; i++)
 		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
-		f0[nc + i] = f0[i] + d <= 0.5 - 2.0 / tile ? f0[i] + d : f0[i] - d;
-	}
-	if (tiles_run(plane0, mask, axis, f0, 2 * nc, a, tile, nx, ny, keep, all, err)) {
-		free(all);
-		return -1;
-	}
-	for (i = 0; i < nc; i++)
-		for (t = 0; t < nt; t++) {
-			signed char c = all[(size_t)i * nt + t], ctl = all[(size_t)(nc + i) * nt + t];
-
-			out[(size_t)i * nt + t] = ctl > 0 ? -1 : c;
-		}
-	free(all);
-	return 0;
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, nx, ny, out, err);
 }

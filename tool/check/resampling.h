@@ -93,12 +93,10 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 
 /*
  * The same for every candidate of an interpolated axis at once, in one
- * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them).  keep
- * (NULL: all) flags the lines across the axis a tile may use, one per
- * texel of the other axis: keep[y] for u (rows), keep[x] for v (columns).
+ * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them).
  */
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
 				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-				const uint8_t *keep, signed char *out, struct error *err);
+				signed char *out, struct error *err);
 
 #endif
