@@ -443,6 +443,11 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 
 		if (!other->detected || ax->detected)
 			continue;
+		if (ax->ncand > 0) {
+			blur[a] = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
+						  other->resolution);
+			continue;
+		}
 		if (read_decimated(planes, nplanes, mask, !a, other, what, &dec, &blur_o, &done, err))
 			goto cleanup;
 		blur[a] = done ? blur_o : across_enlarged(a ? bands.energy_v : bands.energy_u,
