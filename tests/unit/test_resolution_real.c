@@ -319,6 +319,63 @@ static double reading(const float *p, int w, double sigma)
 }
 
 /*
+ * A map enlarged along v only reads along u what the original reads: the
+ * blur part along u is read on the rows taken from the source
+ * (measure_sharpness.c, read_decimated), not on the enlarged map's octaves
+ * divided by an assumed share (across_enlarged assumes a spectrum flat
+ * along v).  1/f^2 and 1/f^3 noise (natural textures and step edges: the
+ * two spectra the blur part is built on) at 256, enlarged along v by 2, 3
+ * and 4 with replication, Catmull-Rom and Lanczos-3 in 8 bits; within
+ * 10% of the original's u (the issue's tolerance for every reading).
+ */
+static void v_only_reads_u_as_the_original(void)
+{
+	static const char *const fs[] = { "nearest", "catmull-rom", "lanczos3" };
+	static const double ratios[] = { 1.0, 0.5 };
+	struct error err = ERROR_INIT;
+	int q, f, k;
+
+	for (q = 0; q < 2; q++) {
+		float *p = octave_noise(CROP, ratios[q]);
+		struct image src = { 0 }, small = { 0 }, up = { 0 };
+		struct sharpness_result r0, r;
+		float lo = p[0], hi = p[0];
+		size_t i, n = (size_t)CROP * CROP;
+
+		/* into 0.1 .. 0.9, so 8 bits keep it */
+		for (i = 0; i < n; i++) {
+			lo = p[i] < lo ? p[i] : lo;
+			hi = p[i] > hi ? p[i] : hi;
+		}
+		CHECK_OK(image_alloc(&src, CROP, CROP, 1, &err), &err);
+		for (i = 0; i < n; i++)
+			src.data[i] = 0.1f + 0.8f * (p[i] - lo) / (hi - lo);
+		to_8bit(&src);
+		CHECK_OK(measure_sharpness(src.data, CROP, CROP, NULL, &r0, &err), &err);
+		for (f = 0; f < 3; f++)
+			for (k = 2; k < 5; k++) {
+				int m = (int)lround(CROP / factors[k]);
+
+				CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
+				CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
+				to_8bit(&up);
+				CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
+				if (!within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0]) ||
+				    !within(r.effective_resolution_uv[1], (double)m / CROP))
+					fprintf(stderr, "noise %.1f %s x%.0f in v: u %.3f (original %.3f), v %.3f\n",
+						ratios[q], fs[f], factors[k], r.effective_resolution_uv[0],
+						r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+				CHECK(within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0]));
+				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+				image_release(&small);
+				image_release(&up);
+			}
+		image_release(&src);
+		free(p);
+	}
+}
+
+/*
  * Gaussian blurs: the convention is what the measure reads for the same
  * blur of white noise (flat spectrum), 1/f^2 noise (natural textures) and
  * 1/f^3 noise (step edges) at 512; a real map's spectrum lies among
@@ -533,6 +590,7 @@ int main(int argc, char **argv)
 			T(enlargement_sheen_cloth),
 			T(enlargement_water_bottle),
 			T(own_resampler_and_one_axis),
+			T(v_only_reads_u_as_the_original),
 			T(blur_follows_the_convention),
 			T(originals_and_jpeg_q80),
 			T(decal_on_enlarged_base),
