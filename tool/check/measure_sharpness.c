@@ -200,9 +200,11 @@ cleanup:
 #define CONFIRM_SHARE 0.55
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
-			   struct resampling_axis *ax, int a, double blur, struct error *err)
+			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
+			   struct error *err)
 {
-	int nx = (plane0->w + CONFIRM_TILE - 1) / CONFIRM_TILE, ny = (plane0->h + CONFIRM_TILE - 1) / CONFIRM_TILE;
+	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
+	int nx = (plane0->w + tw - 1) / tw, ny = (plane0->h + th - 1) / th;
 	signed char *shows;
 	int t, i, judged, yes;
 
@@ -211,7 +213,8 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	shows = malloc((size_t)nx * (size_t)ny * (size_t)ax->ncand);
 	if (!shows)
 		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, nx, ny, shows, err)) {
+	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, span, keep, nx, ny, shows,
+					err)) {
 		free(shows);
 		return -1;
 	}
@@ -278,8 +281,9 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		   struct error *err)
 {
 	struct band_energy_request req = { BAND_MAX, tile, NULL, NULL, 0 };
+	struct resampling_result found, tentative;
 	double total = 0.0;
-	int b;
+	int a, b;
 
 	memset(bands, 0, sizeof(*bands));
 	memset(rs, 0, sizeof(*rs));
@@ -309,10 +313,50 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 	blur[1] = blur_resolution(bands->energy_v, bands->nbands);
 	if (resample && resampling_detect(*rc, &planes[0], mask, rs, err))
 		return -1;
-	if (resample && confirm &&
-	    (confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], err) ||
-	     confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], err)))
+	if (!resample || !confirm)
+		return 0;
+	found = *rs;
+	if (confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, err) ||
+	    confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, err))
 		return -1;
+	/*
+	 * An axis found enlarged repeats (replication) or blends
+	 * (interpolation) the lines across the other: a square tile of 64
+	 * lines under a 4x enlargement holds 16 independent ones, whose
+	 * random phases agree as 1 / sqrt(16) instead of 1 / sqrt(64), and
+	 * a false source then shows in the tiles (noise over an enlarged
+	 * layer: v_only_reads_u_as_the_original; sergei's 107 to 123 of 256 in
+	 * u under skin.tga's v enlargements).  So the other axis is confirmed
+	 * again, from all its candidates, on the source's own lines
+	 * (source_lines) in tiles that hold CONFIRM_TILE of them.
+	 */
+	tentative = *rs;
+	for (a = 0; a < 2; a++) {
+		const struct resampling_axis *other = a ? &tentative.u : &tentative.v;
+		struct resampling_axis *ax = a ? &rs->v : &rs->u;
+		int n = a ? planes[0].w : planes[0].h, *lines, k, i, span;
+		uint8_t *keep;
+
+		if (!other->detected || !(a ? found.v : found.u).detected)
+			continue;
+		keep = calloc((size_t)n, 1);
+		lines = malloc((size_t)n * sizeof(int));
+		if (!keep || !lines) {
+			free(keep);
+			free(lines);
+			return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
+		}
+		k = source_lines(other, n, lines);
+		for (i = 0; i < k; i++)
+			keep[lines[i]] = 1;
+		span = (int)ceil((double)CONFIRM_TILE * n / k);
+		*ax = a ? found.v : found.u;
+		i = confirm_locally(&planes[0], mask, ax, a, blur[a], span < n ? span : n, keep, err);
+		free(keep);
+		free(lines);
+		if (i)
+			return -1;
+	}
 	return 0;
 }
 

@@ -534,8 +534,8 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
  * tile line are gathered once for all of them.
  */
 static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
-		     const double *f0, int nf, int a, int tile, int nx, int ny, signed char *out,
-		     struct error *err)
+		     const double *f0, int nf, int a, int tile, int span, const uint8_t *keep, int nx,
+		     int ny, signed char *out, struct error *err)
 {
 	int w = plane0->w, h = plane0->h, t, i;
 	size_t nt = (size_t)nx * (size_t)ny;
@@ -547,18 +547,22 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		tile_kernels(f0[i], tile, k + 6 * (size_t)tile * (size_t)i);
 	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
-		int tx = t % nx, ty = t / nx, x0 = tx * tile, y0 = ty * tile, lines = 0, j, c;
-		int x1 = x0 + tile < w ? x0 + tile : w, y1 = y0 + tile < h ? y0 + tile : h;
+		int tw = a ? span : tile, th = a ? tile : span;
+		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c;
+		int x1 = x0 + tw < w ? x0 + tw : w, y1 = y0 + th < h ? y0 + th : h;
 		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
 		float line[256];
 
 		memset(acc, 0, sizeof(acc));
 		for (c = 0; c < nf; c++)
 			out[(size_t)c * nt + (size_t)t] = -1;
-		if (x1 - x0 < tile || y1 - y0 < tile)
+		if (x1 - x0 < tw || y1 - y0 < th)
 			continue;	/* partial tiles at the edges: too short a window */
-		for (j = 0; j < tile; j++) {
+		for (j = 0; j < span; j++) {
 			int full = 1, ii;
+
+			if (keep && !keep[a ? x0 + j : y0 + j])
+				continue;
 
 			for (ii = 0; ii < tile && full; ii++) {
 				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
@@ -603,17 +607,17 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 {
 	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
 
-	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, nx, ny, out, err);
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, tile, NULL, nx, ny, out, err);
 }
 
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
-				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-				signed char *out, struct error *err)
+				const struct resampling_axis *axis, int a, int tile, int span,
+				const uint8_t *keep, int nx, int ny, signed char *out, struct error *err)
 {
 	double f0[RESAMPLING_MAX_CANDIDATES];
 	int i;
 
 	for (i = 0; i < axis->ncand; i++)
 		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
-	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, nx, ny, out, err);
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, span, keep, nx, ny, out, err);
 }

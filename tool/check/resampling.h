@@ -93,10 +93,13 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 
 /*
  * The same for every candidate of an interpolated axis at once, in one
- * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them).
+ * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them), in
+ * tiles 'tile' texels along the axis and 'span' lines across it, of which
+ * only those flagged in keep count (NULL: all; keep[y] for u, whose lines
+ * are rows, keep[x] for v).
  */
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
-				const struct resampling_axis *axis, int a, int tile, int nx, int ny,
-				signed char *out, struct error *err);
+				const struct resampling_axis *axis, int a, int tile, int span,
+				const uint8_t *keep, int nx, int ny, signed char *out, struct error *err);
 
 #endif
