@@ -323,19 +323,24 @@ static double reading(const float *p, int w, double sigma)
  * blur part along u is read on the rows taken from the source
  * (measure_sharpness.c, read_decimated), not on the enlarged map's octaves
  * divided by an assumed share (across_enlarged assumes a spectrum flat
- * along v).  1/f^2 and 1/f^3 noise (natural textures and step edges: the
- * two spectra the blur part is built on) at 256, enlarged along v by 2, 3
- * and 4 with replication, Catmull-Rom and Lanczos-3 in 8 bits; within
- * 10% of the original's u (the issue's tolerance for every reading).
+ * along v), and a false u source must not confirm in tiles whose lines
+ * the v enlargement made alike (measure_sharpness.c, analyse).  1/f^2
+ * noise (natural textures) at 256, a sum of octaves each enlarged with
+ * Lanczos-3, so its u spectrum has weak mirrors about 128 and 64 that the
+ * original's fine detail keeps from confirming (it reads 1); enlarged
+ * along v by 2, 3 and 4 with replication, Catmull-Rom and Lanczos-3 in 8
+ * bits; u within 10% of the original's (the issue's tolerance for every
+ * reading), v within 10% of the truth.  (1/f^3 noise is no case: its
+ * original already confirms its octaves' 128.)
  */
 static void v_only_reads_u_as_the_original(void)
 {
 	static const char *const fs[] = { "nearest", "catmull-rom", "lanczos3" };
-	static const double ratios[] = { 1.0, 0.5 };
+	static const double ratios[] = { 1.0 };
 	struct error err = ERROR_INIT;
 	int q, f, k;
 
-	for (q = 0; q < 2; q++) {
+	for (q = 0; q < 1; q++) {
 		float *p = octave_noise(CROP, ratios[q]);
 		struct image src = { 0 }, small = { 0 }, up = { 0 };
 		struct sharpness_result r0, r;
@@ -352,6 +357,7 @@ static void v_only_reads_u_as_the_original(void)
 			src.data[i] = 0.1f + 0.8f * (p[i] - lo) / (hi - lo);
 		to_8bit(&src);
 		CHECK_OK(measure_sharpness(src.data, CROP, CROP, NULL, &r0, &err), &err);
+		CHECK(r0.effective_resolution_uv[0] > 0.9);
 		for (f = 0; f < 3; f++)
 			for (k = 2; k < 5; k++) {
 				int m = (int)lround(CROP / factors[k]);

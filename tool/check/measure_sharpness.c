@@ -198,6 +198,7 @@ cleanup:
  */
 #define CONFIRM_TILE 64
 #define CONFIRM_SHARE 0.55
+#define CONFIRM_SOURCE_LINES 64
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
@@ -349,7 +350,7 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		k = source_lines(other, n, lines);
 		for (i = 0; i < k; i++)
 			keep[lines[i]] = 1;
-		span = (int)ceil((double)CONFIRM_TILE * n / k);
+		span = (int)ceil((double)CONFIRM_SOURCE_LINES * n / k);
 		*ax = a ? found.v : found.u;
 		i = confirm_locally(&planes[0], mask, ax, a, blur[a], span < n ? span : n, keep, err);
 		free(keep);

@@ -548,10 +548,21 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
 		int tw = a ? span : tile, th = a ? tile : span;
-		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c;
-		int x1 = x0 + tw < w ? x0 + tw : w, y1 = y0 + th < h ? y0 + th : h;
+		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
 		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
 		float line[256];
+
+		/*
+		 * Tiles taller than 'tile' (keep given): the last across ends at
+		 * the map's edge, overlapping the one before, so a map not a
+		 * multiple of span tall is read across all of it.
+		 */
+		if (keep && a && x0 + tw > w && w >= tw)
+			x0 = w - tw;
+		if (keep && !a && y0 + th > h && h >= th)
+			y0 = h - th;
+		x1 = x0 + tw < w ? x0 + tw : w;
+		y1 = y0 + th < h ? y0 + th : h;
 
 		memset(acc, 0, sizeof(acc));
 		for (c = 0; c < nf; c++)
