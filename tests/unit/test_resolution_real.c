@@ -173,9 +173,11 @@ static void enlargement_sheen_cloth(void)
 	if (!crop_of("sheen-cloth/original/technicalFabricSmall_basecolor_256.png", 0, 0, &crop))
 		TEST_SKIP("no SheenCloth base colour in %s", test_data_dir());
 	/*
-	 * A periodic weave: its Lanczos-3 4x enlargement's mirror sits at the
-	 * edge of what the detector accepts (the sanitizer build's rounding
-	 * tips it), and its bands then read 0.28 for 0.25: one cell may miss.
+	 * A periodic weave: one cell may miss.  Measured: Lanczos-3 x3 in v
+	 * (0.41 for 0.33: confirmed on the source's columns, a 256 crop holds
+	 * only 8 tiles of 64 of them, and the weave's own phase-locked comb
+	 * leaves 4 showing); before that rule its Lanczos-3 x4 in u, whose
+	 * mirror sits at the edge of what the detector accepts.
 	 */
 	enlargements_of("SheenCloth base colour", &crop, 0, 1);
 	image_release(&crop);
@@ -190,14 +192,82 @@ static void enlargement_water_bottle(void)
 	/*
 	 * Flat paint under crisp decals (the centre crop, as the bench's):
 	 * nearest reads exactly through the flat rows (the repeat pattern is
-	 * fitted, flat texels say nothing), and a decal edge's false source
-	 * gives way to the next candidate that shows locally.  Three cells
-	 * still miss (measured, docs/measurements.md): the bands of triangle
-	 * and Blackman-Harris x4 (0.31 and 0.32 for 0.25, no mirror
-	 * confirmed) and Lanczos-3 x3 in u (a decal's 52 of 256 confirms).
+	 * fitted, flat texels say nothing), a decal edge's false source
+	 * gives way to the next candidate that shows locally, and each axis is
+	 * confirmed on the other's source lines.  Two cells still miss
+	 * (measured, docs/measurements.md): Lanczos-3 x3 in u (a decal's 52 of
+	 * 256 confirms) and Lanczos-3 x1.5 in v (no v mirror allowed, its
+	 * bands on the source's columns 0.60 for 0.67).
 	 */
-	enlargements_of("WaterBottle base colour", &crop, 0, 3);
+	enlargements_of("WaterBottle base colour", &crop, 0, 2);
 	image_release(&crop);
+}
+
+/*
+ * Every filter x factor enlarged along v only: u must read what the
+ * crop reads (the issue's 10%) in all but 'allowed' of the 30; returns
+ * nothing, counts printed.
+ */
+static void v_only_of(const char *label, const struct image *crop, int allowed)
+{
+	struct sharpness_result r0;
+	int f, k, bad = 0;
+
+	if (measure_stored(crop, 0, &r0))
+		return;
+	for (f = 0; f < 6; f++)
+		for (k = 0; k < 5; k++) {
+			int m = (int)lround(CROP / factors[k]);
+			struct image small = { 0 }, up = { 0 };
+			struct sharpness_result r;
+			struct error err = ERROR_INIT;
+
+			CHECK_OK(image_resize(crop, CROP, m, "lanczos3", &small, &err), &err);
+			CHECK_OK(image_resize(&small, CROP, CROP, filters[f], &up, &err), &err);
+			to_8bit(&up);
+			if (!measure_stored(&up, 0, &r) &&
+			    !within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0])) {
+				fprintf(stderr, "%s %s x%.2f in v: u %.3f, the crop %.3f\n", label, filters[f],
+					factors[k], r.effective_resolution_uv[0], r0.effective_resolution_uv[0]);
+				bad++;
+			}
+			image_release(&small);
+			image_release(&up);
+		}
+	printf("  %s, v only: %d of 30 u readings outside 10%% of the crop's\n", label, bad);
+	CHECK(bad <= allowed);
+}
+
+/*
+ * The u of v-only enlargements of the real crops (the bench's centre
+ * crops).  What still misses (measured, docs/measurements.md): on the
+ * WaterBottle the Mitchell and Blackman-Harris ones (non-interpolating: the
+ * rows picked are blurred along v, which dims the top u octave's high-v
+ * part) and a few others 0.80 to 0.89; on sergei's soft face.tga the same
+ * two filters and some 2x and 3x.  Before the source-lines rules: 11, 10
+ * and 21 of 30 off.
+ */
+static void v_only_u_of_real_maps(void)
+{
+	static const struct { const char *rel; int x0, y0, allowed; const char *label; } maps[] = {
+		{ "openarena-sergei/original/skin.tga", 128, 128, 0, "sergei skin.tga" },
+		{ "openarena-sergei/original/face.tga", 0, 0, 14, "sergei face.tga" },
+		{ "water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 896, 896, 9,
+		  "WaterBottle base colour" },
+	};
+	int i, found = 0;
+
+	for (i = 0; i < 3; i++) {
+		struct image crop = { 0 };
+
+		if (!crop_of(maps[i].rel, maps[i].x0, maps[i].y0, &crop))
+			continue;
+		found++;
+		v_only_of(maps[i].label, &crop, maps[i].allowed);
+		image_release(&crop);
+	}
+	if (!found)
+		TEST_SKIP("no sergei or WaterBottle maps in %s", test_data_dir());
 }
 
 /* Linear luminance of a stored crop. */
@@ -319,66 +389,52 @@ static double reading(const float *p, int w, double sigma)
 }
 
 /*
- * A map enlarged along v only reads along u what the original reads: the
+ * A map enlarged along v only reads along u what its source reads: the
  * blur part along u is read on the rows taken from the source
  * (measure_sharpness.c, read_decimated), not on the enlarged map's octaves
- * divided by an assumed share (across_enlarged assumes a spectrum flat
- * along v), and a false u source must not confirm in tiles whose lines
- * the v enlargement made alike (measure_sharpness.c, analyse).  1/f^2
- * noise (natural textures) at 256, a sum of octaves each enlarged with
- * Lanczos-3, so its u spectrum has weak mirrors about 128 and 64 that the
- * original's fine detail keeps from confirming (it reads 1); enlarged
- * along v by 2, 3 and 4 with replication, Catmull-Rom and Lanczos-3 in 8
- * bits; u within 10% of the original's (the issue's tolerance for every
- * reading), v within 10% of the truth.  (1/f^3 noise is no case: its
- * original already confirms its octaves' 128.)
+ * divided by an assumed share of v frequencies (across_enlarged), which
+ * lifts the top u octaves of a soft map and reads it sharp (sergei's
+ * face.tga, 0.64, read 0.92 to 1.00 in u under 3x and 4x v-only
+ * enlargements).  The synthetic case: white noise blurred with sigma 1
+ * (the convention's 0.58), enlarged along v by 2, 3 and 4 with
+ * replication, Catmull-Rom and Lanczos-3, in float.  The rows read are the
+ * source's (replication) or within m / (2 n) of a source row through an
+ * interpolating kernel: u within 3% of the source's (measured at most
+ * 1.5% off, doubled; without the rule 0.66 to 0.69 for 0.61 to 0.65, up
+ * to 13% off); v within the issue's 10%.
  */
-static void v_only_reads_u_as_the_original(void)
+static void v_only_reads_u_as_the_source(void)
 {
 	static const char *const fs[] = { "nearest", "catmull-rom", "lanczos3" };
-	static const double ratios[] = { 1.0 };
 	struct error err = ERROR_INIT;
-	int q, f, k;
+	struct image src = { 0 }, small = { 0 }, up = { 0 };
+	struct sharpness_result r0, r;
+	float *white = malloc((size_t)CROP * CROP * sizeof(float));
+	size_t i;
+	int f, k;
 
-	for (q = 0; q < 1; q++) {
-		float *p = octave_noise(CROP, ratios[q]);
-		struct image src = { 0 }, small = { 0 }, up = { 0 };
-		struct sharpness_result r0, r;
-		float lo = p[0], hi = p[0];
-		size_t i, n = (size_t)CROP * CROP;
+	CHECK_OK(image_alloc(&src, CROP, CROP, 1, &err), &err);
+	for (i = 0; i < (size_t)CROP * CROP; i++)
+		white[i] = noise_at((uint32_t)i);
+	gaussian_blur(white, src.data, CROP, CROP, 1.0);
+	for (f = 0; f < 3; f++)
+		for (k = 2; k < 5; k++) {
+			int m = (int)lround(CROP / factors[k]);
 
-		/* into 0.1 .. 0.9, so 8 bits keep it */
-		for (i = 0; i < n; i++) {
-			lo = p[i] < lo ? p[i] : lo;
-			hi = p[i] > hi ? p[i] : hi;
+			CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
+			CHECK_OK(measure_sharpness(small.data, CROP, m, NULL, &r0, &err), &err);
+			CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
+			CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
+			printf("  white noise, sigma 1, %s x%.0f in v: u %.3f (source %.3f), v %.3f\n",
+			       fs[f], factors[k], r.effective_resolution_uv[0],
+			       r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+			CHECK(fabs(r.effective_resolution_uv[0] / r0.effective_resolution_uv[0] - 1.0) <= 0.03);
+			CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+			image_release(&small);
+			image_release(&up);
 		}
-		CHECK_OK(image_alloc(&src, CROP, CROP, 1, &err), &err);
-		for (i = 0; i < n; i++)
-			src.data[i] = 0.1f + 0.8f * (p[i] - lo) / (hi - lo);
-		to_8bit(&src);
-		CHECK_OK(measure_sharpness(src.data, CROP, CROP, NULL, &r0, &err), &err);
-		CHECK(r0.effective_resolution_uv[0] > 0.9);
-		for (f = 0; f < 3; f++)
-			for (k = 2; k < 5; k++) {
-				int m = (int)lround(CROP / factors[k]);
-
-				CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
-				CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
-				to_8bit(&up);
-				CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
-				if (!within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0]) ||
-				    !within(r.effective_resolution_uv[1], (double)m / CROP))
-					fprintf(stderr, "noise %.1f %s x%.0f in v: u %.3f (original %.3f), v %.3f\n",
-						ratios[q], fs[f], factors[k], r.effective_resolution_uv[0],
-						r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
-				CHECK(within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0]));
-				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
-				image_release(&small);
-				image_release(&up);
-			}
-		image_release(&src);
-		free(p);
-	}
+	image_release(&src);
+	free(white);
 }
 
 /*
@@ -596,7 +652,8 @@ int main(int argc, char **argv)
 			T(enlargement_sheen_cloth),
 			T(enlargement_water_bottle),
 			T(own_resampler_and_one_axis),
-			T(v_only_reads_u_as_the_original),
+			T(v_only_reads_u_as_the_source),
+			T(v_only_u_of_real_maps),
 			T(blur_follows_the_convention),
 			T(originals_and_jpeg_q80),
 			T(decal_on_enlarged_base),
