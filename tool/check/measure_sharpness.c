@@ -198,7 +198,6 @@ cleanup:
  */
 #define CONFIRM_TILE 64
 #define CONFIRM_SHARE 0.55
-#define CONFIRM_SOURCE_LINES 64
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
@@ -271,6 +270,40 @@ static int source_lines(const struct resampling_axis *ax, int n, int *lines)
 }
 
 /*
+ * An axis found enlarged repeats (replication) or blends (interpolation)
+ * the lines across the other: a square tile of 64 lines under a 4x
+ * enlargement holds 16 independent ones, whose random phases agree as 1 /
+ * sqrt(16) instead of 1 / sqrt(64), and a false source then shows in the
+ * tiles (sergei's 107 to 123 of 256 in u under skin.tga's v
+ * enlargements, the WaterBottle decal's 52 under a 4x v replication).
+ * So axis a, across 'other' (enlarged), is confirmed from all its
+ * candidates on the source's own lines only (source_lines), in tiles
+ * that hold CONFIRM_TILE of them, as many as a square tile of a map not
+ * enlarged holds (the statistic TILE_MIN_COHERENCE was measured on).
+ */
+static int confirm_across(const struct plane_src *plane0, const uint8_t *mask,
+			  struct resampling_axis *ax, int a, double blur,
+			  const struct resampling_axis *other, struct error *err)
+{
+	int n = a ? plane0->w : plane0->h, *lines = malloc((size_t)n * sizeof(int)), k, i, span, ret;
+	uint8_t *keep = calloc((size_t)n, 1);
+
+	if (!keep || !lines) {
+		free(keep);
+		free(lines);
+		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
+	}
+	k = source_lines(other, n, lines);
+	for (i = 0; i < k; i++)
+		keep[lines[i]] = 1;
+	span = (int)ceil((double)CONFIRM_TILE * n / k);
+	ret = confirm_locally(plane0, mask, ax, a, blur, span < n ? span : n, keep, err);
+	free(keep);
+	free(lines);
+	return ret;
+}
+
+/*
  * The band pass, the blur part along each axis and, unless 'resample' is
  * 0, the resampling search, its candidates confirmed locally when
  * 'confirm' is set: what every reading of a map starts from.  bands and
@@ -282,9 +315,9 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		   struct error *err)
 {
 	struct band_energy_request req = { BAND_MAX, tile, NULL, NULL, 0 };
-	struct resampling_result found, tentative;
+	struct resampling_result found;
 	double total = 0.0;
-	int a, b;
+	int b;
 
 	memset(bands, 0, sizeof(*bands));
 	memset(rs, 0, sizeof(*rs));
@@ -316,46 +349,19 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		return -1;
 	if (!resample || !confirm)
 		return 0;
-	found = *rs;
-	if (confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, err) ||
-	    confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, err))
-		return -1;
 	/*
-	 * An axis found enlarged repeats (replication) or blends
-	 * (interpolation) the lines across the other: a square tile of 64
-	 * lines under a 4x enlargement holds 16 independent ones, whose
-	 * random phases agree as 1 / sqrt(16) instead of 1 / sqrt(64), and
-	 * a false source then shows in the tiles (noise over an enlarged
-	 * layer: v_only_reads_u_as_the_original; sergei's 107 to 123 of 256 in
-	 * u under skin.tga's v enlargements).  So the other axis is confirmed
-	 * again, from all its candidates, on the source's own lines
-	 * (source_lines) in tiles that hold CONFIRM_TILE of them.
+	 * v first on all lines; u across it when it is enlarged; then v
+	 * again across u when u is (confirm_across).  An axis not enlarged
+	 * across is read on all lines, as it always was.
 	 */
-	tentative = *rs;
-	for (a = 0; a < 2; a++) {
-		const struct resampling_axis *other = a ? &tentative.u : &tentative.v;
-		struct resampling_axis *ax = a ? &rs->v : &rs->u;
-		int n = a ? planes[0].w : planes[0].h, *lines, k, i, span;
-		uint8_t *keep;
-
-		if (!other->detected || !(a ? found.v : found.u).detected)
-			continue;
-		keep = calloc((size_t)n, 1);
-		lines = malloc((size_t)n * sizeof(int));
-		if (!keep || !lines) {
-			free(keep);
-			free(lines);
-			return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-		}
-		k = source_lines(other, n, lines);
-		for (i = 0; i < k; i++)
-			keep[lines[i]] = 1;
-		span = (int)ceil((double)CONFIRM_SOURCE_LINES * n / k);
-		*ax = a ? found.v : found.u;
-		i = confirm_locally(&planes[0], mask, ax, a, blur[a], span < n ? span : n, keep, err);
-		free(keep);
-		free(lines);
-		if (i)
+	found = *rs;
+	if (confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, err) ||
+	    (rs->v.detected ? confirm_across(&planes[0], mask, &rs->u, 0, blur[0], &rs->v, err)
+			    : confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, err)))
+		return -1;
+	if (rs->u.detected && found.v.detected) {
+		rs->v = found.v;
+		if (confirm_across(&planes[0], mask, &rs->v, 1, blur[1], &rs->u, err))
 			return -1;
 	}
 	return 0;
