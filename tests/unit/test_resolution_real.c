@@ -198,7 +198,8 @@ static void enlargement_water_bottle(void)
 	 * (measured, docs/measurements.md): Lanczos-3 x3 in u (a decal's 52 of
 	 * 256 confirms), Lanczos-3 x1.5 in v (no v mirror allowed, its bands
 	 * on the source's columns 0.60 for 0.67) and triangle x4 in v (its
-	 * mirror shows in 4 of 8 tiles of 64 source columns: bands 0.36).
+	 * mirror does not confirm in the tiles of 64 source columns, its bands
+	 * read 0.36 for 0.25).
 	 */
 	enlargements_of("WaterBottle base colour", &crop, 0, 3);
 	image_release(&crop);
