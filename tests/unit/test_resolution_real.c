@@ -393,7 +393,7 @@ static double reading(const float *p, int w, double sigma)
 /*
  * A map enlarged along v only reads along u what its source reads: the
  * blur part along u is read on the rows taken from the source
- * (measure_sharpness.c, read_decimated), not on the enlarged map's octaves
+ * (measure_sharpness.c, blur_decimated), not on the enlarged map's octaves
  * divided by an assumed share of v frequencies (across_enlarged), which
  * lifts the top u octaves of a soft map and reads it sharp (sergei's
  * face.tga, 0.64, read 0.92 to 1.00 in u under 3x and 4x v-only

@@ -6,7 +6,10 @@
  * along each axis and per tile, and collects the bands of rows and columns
  * the resampling detector (resampling.h) transforms.  Per axis the
  * resampling part answers when it finds an enlargement; otherwise the blur
- * part (below) does.
+ * part (below) does.  An axis across one found enlarged is judged on the
+ * source's own lines (source_lines): its candidates in tiles of them
+ * (confirm_across), its blur part on the map decimated to them
+ * (blur_decimated), so the copies the enlargement made cannot vote.
  */
 #include <math.h>
 #include <stddef.h>
@@ -305,12 +308,12 @@ static int confirm_across(const struct plane_src *plane0, const uint8_t *mask,
 
 /*
  * The band pass, the blur part along each axis and, unless 'resample' is
- * 0, the resampling search, its candidates confirmed locally when
- * 'confirm' is set: what every reading of a map starts from.  bands and
- * rc are the caller's to release, also on failure.
+ * 0, the resampling search with its candidates confirmed locally: what
+ * every reading of a map starts from.  bands and rc are the caller's to
+ * release, also on failure.
  */
 static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *mask, int tile,
-		   int resample, int confirm, const char *what, struct band_energy *bands,
+		   int resample, const char *what, struct band_energy *bands,
 		   struct resampling_collect **rc, struct resampling_result *rs, double blur[2],
 		   struct error *err)
 {
@@ -347,7 +350,7 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 	blur[1] = blur_resolution(bands->energy_v, bands->nbands);
 	if (resample && resampling_detect(*rc, &planes[0], mask, rs, err))
 		return -1;
-	if (!resample || !confirm)
+	if (!resample)
 		return 0;
 	/*
 	 * v first on all lines; u across it when it is enlarged; then v
@@ -419,25 +422,19 @@ static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *
 }
 
 /*
- * Axis o (the other one) of a map enlarged along axis a, read on the map
- * decimated back along a (decimate): its sources (the DCT's candidates,
- * unconfirmed: a decimated map is too short along a for CONFIRM_TILE
- * tiles) and its blur part.  The enlargement along a repeats (replication)
- * or blends (interpolation) the lines across o, and the DCT along o of the
- * full map then allows sources the source's own lines do not (a decal's
- * 52 of 256 under the WaterBottle's 4x v replication, sergei's 107 to 123
- * under skin.tga's 3x and 4x).  And along o the octaves of the decimated
- * map span the source's whole spectrum along a, as the source's did, so
- * no share of it has to be assumed (across_enlarged assumes a spectrum
- * flat along a; the real maps' fall, and it read the WaterBottle's v-only
- * enlargements 0.53 to 0.89 in u).  *done is 0 when the decimated map is
- * too small or cannot be read (its mask's islands too small): the caller
- * keeps the full map's reading.  Fails only out of memory.
+ * The blur part along axis o (the other one) of a map enlarged along axis
+ * a, read on the map decimated back along a (decimate): its octaves along
+ * o then span the source's whole spectrum along a, as the source's did,
+ * so no share of it has to be assumed (across_enlarged assumes a spectrum
+ * flat along a, and lifted the top u octaves of sergei's soft face.tga to
+ * read 0.92 to 1.00 for 0.64 under 3x and 4x v-only enlargements).  *done
+ * is 0 when the decimated map is too small or cannot be read (its mask's
+ * islands too small): the caller falls back on across_enlarged.  Fails
+ * only out of memory.
  */
-static int read_decimated(const struct plane_src *planes, int nplanes, const uint8_t *mask,
-			  int a, const struct resampling_axis *ax, const char *what,
-			  struct resampling_axis *axis_o, double *blur_o, int *done,
-			  struct error *err)
+static int blur_decimated(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+			  int a, const struct resampling_axis *ax, const char *what, double *blur_o,
+			  int *done, struct error *err)
 {
 	struct plane_src dec[2];
 	struct band_energy bands;
@@ -454,7 +451,7 @@ static int read_decimated(const struct plane_src *planes, int nplanes, const uin
 		return 0;
 	if (decimate(planes, nplanes, mask, a, ax, dec, &buf, &dmask, err))
 		return -1;
-	ret = analyse(dec, nplanes, dmask, 0, 0, 0, what, &bands, &rc, &rs, blur, &local);
+	ret = analyse(dec, nplanes, dmask, 0, 0, what, &bands, &rc, &rs, blur, &local);
 	band_energy_release(&bands);
 	resampling_collect_free(rc);
 	free(buf);
@@ -464,7 +461,6 @@ static int read_decimated(const struct plane_src *planes, int nplanes, const uin
 		return -1;
 	}
 	if (!ret) {
-		*axis_o = a ? rs.u : rs.v;
 		*blur_o = blur[!a];
 		*done = 1;
 	}
@@ -478,31 +474,32 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	struct band_energy bands;
 	struct resampling_collect *rc = NULL;
 	struct resampling_result rs;
-	double blur[2], blur_o;
+	double blur[2];
 	int a, b, done, ret = -1;
 
-	if (analyse(planes, nplanes, mask, tile, 1, 1, what, &bands, &rc, &rs, blur, err))
+	if (analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, err))
 		goto cleanup;
 	/*
-	 * An axis across one found enlarged: its sources from the source's
-	 * lines (read_decimated), confirmed in the full map's tiles; unless
-	 * one is, its blur part on the source's lines too.
+	 * The blur part of an axis across one found enlarged, when the DCT
+	 * allowed it no source at all: on the source's lines (blur_decimated).
+	 * With candidates that did not confirm, the axis may be enlarged too,
+	 * and the decimated map, short along the other axis, has too few
+	 * octaves to read that (the WaterBottle's Mitchell 4x read 0.33 for
+	 * 0.25 there): across_enlarged stays.
 	 */
 	for (a = 0; a < 2; a++) {
 		const struct resampling_axis *other = a ? &rs.u : &rs.v;
-		struct resampling_axis *ax = a ? &rs.v : &rs.u, dec;
+		const struct resampling_axis *ax = a ? &rs.v : &rs.u;
 
 		if (!other->detected || ax->detected)
 			continue;
-		if (ax->ncand > 0) {
+		done = 0;
+		if (ax->ncand == 0 &&
+		    blur_decimated(planes, nplanes, mask, !a, other, what, &blur[a], &done, err))
+			goto cleanup;
+		if (!done)
 			blur[a] = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
 						  other->resolution);
-			continue;
-		}
-		if (read_decimated(planes, nplanes, mask, !a, other, what, &dec, &blur_o, &done, err))
-			goto cleanup;
-		blur[a] = done ? blur_o : across_enlarged(a ? bands.energy_v : bands.energy_u,
-							  bands.nbands, other->resolution);
 	}
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)

@@ -574,7 +574,6 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 
 			if (keep && !keep[a ? x0 + j : y0 + j])
 				continue;
-
 			for (ii = 0; ii < tile && full; ii++) {
 				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
 
