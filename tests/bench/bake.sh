@@ -51,8 +51,9 @@ HON_RUNS="16 64 256 e0.02 e0.01"	# fixed budgets, and --error E with a budget of
 HON_BUDGET=1024
 # BENCH_BAKE_PEERS="head bottle ...": a partial run for a loaded machine,
 # only the speed at equal noise against Blender and the fixed costs (4b),
-# on those meshes (the head at RES, the others at MESH_RES); its fragment
-# says it is partial and which meshes it left out.
+# on those meshes (the head at RES, the others at MESH_RES; "head-MESH_RES",
+# e.g. head-512, is the head at MESH_RES); its fragment says it is partial
+# and which meshes it left out.
 # BENCH_BAKE_HONESTY="bottle ...": the same for the honesty of the
 # per-texel estimate (4c); with both, both.
 PEERS_ONLY=${BENCH_BAKE_PEERS:-}
@@ -74,6 +75,7 @@ BL="blender -b --factory-startup -t 2 --python $BENCH_ROOT/tests/bench/blender_a
 if [ -n "$PARTIAL" ]; then
 	[ -z "$PEERS_ONLY" ] || [ "$have_blender" = 1 ] || bench_die "BENCH_BAKE_PEERS needs blender"
 	for k in $PARTIAL; do
+		case " $PEERS_ONLY " in *" head-$MESH_RES "*) [ "$k" = "head-$MESH_RES" ] && continue ;; esac
 		echo " $MESHES " | tr '\t\n' '  ' | grep -q " $k:" || bench_die "BENCH_BAKE_PEERS, BENCH_BAKE_HONESTY: no mesh '$k' (one of: $(for e in $MESHES; do printf '%s ' "${e%%:*}"; done))"
 	done
 fi
@@ -449,15 +451,24 @@ if [ -n "$PARTIAL" ]; then
 		[ -n "$PEERS_ONLY" ] || break
 		key=${entry%%:*}
 		m=$LIGHTABLE_TEST_DATA/${entry#*:}
-		case " $PEERS_ONLY " in *" $key "*) ;; *) left="$left $key"; continue ;; esac
+		ran=0
 		[ -f "$m" ] || bench_die "no mesh '$m' (set LIGHTABLE_TEST_DATA)"
-		if [ "$key" = head ]; then
-			peer_mesh head "$m" "$RES" "$HEAD_SWEEP"
-			peer_eq head "$RES"
-		else
+		case " $PEERS_ONLY " in *" $key "*)
+			ran=1
+			if [ "$key" = head ]; then
+				peer_mesh head "$m" "$RES" "$HEAD_SWEEP"
+				peer_eq head "$RES"
+			else
+				peer_mesh "$key" "$m" "$MESH_RES" "$PEER_SWEEP"
+				peer_eq "$key" "$MESH_RES"
+			fi ;;
+		esac
+		case " $PEERS_ONLY " in *" $key-$MESH_RES "*)
+			ran=1
 			peer_mesh "$key" "$m" "$MESH_RES" "$PEER_SWEEP"
-			peer_eq "$key" "$MESH_RES"
-		fi
+			peer_eq "$key" "$MESH_RES" ;;
+		esac
+		[ "$ran" = 1 ] || left="$left $key"
 	done
 	{
 		echo "## bake ao (partial run)"
@@ -470,8 +481,8 @@ if [ -n "$PARTIAL" ]; then
 			echo "### Speed at equal noise against Blender"
 			echo
 			echo "On$(for k in $PEERS_ONLY; do
-				[ "$k" = head ] && printf ' the head at %sx%s,' "$RES" "$RES" || printf ' %s at %sx%s,' "$k" "$MESH_RES" "$MESH_RES"; done | sed 's/,$//');"
-			echo "left out:${left:- nothing} (and the head at ${MESH_RES}x$MESH_RES)."
+				[ "$k" = head ] && printf ' the head at %sx%s,' "$RES" "$RES" || printf ' %s at %sx%s,' "$(echo "${k%-$MESH_RES}" | sed 's/^head$/the head/')" "$MESH_RES" "$MESH_RES"; done | sed 's/,$//');"
+			echo "left out:${left:- nothing}$(case " $PEERS_ONLY " in *" head-$MESH_RES "*) ;; *) printf ' (and the head at %sx%s)' "$MESH_RES" "$MESH_RES" ;; esac)."
 			echo "Side by side in one run, the same mesh, size, distance ($DIST, no falloff) and"
 			echo "threads (2); $(blender --version 2>/dev/null | head -n 1) (\`tests/bench/blender_ao.py\`) timed on its"
 			echo "\`bpy.ops.object.bake\` call only, lightable on its whole command. Each tool's *noise*"
@@ -482,7 +493,7 @@ if [ -n "$PARTIAL" ]; then
 			echo
 			for k in $PEERS_ONLY; do
 				if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
-				peer_table "$k" "$r" "$(mesh_title "$k")"
+				peer_table "${k%-$MESH_RES}" "$r" "$(mesh_title "${k%-$MESH_RES}")"
 			done
 			echo "Targets: >= 10x on the head at ${RES}x$RES, >= 5x at ${MESH_RES}x$MESH_RES on every mesh."
 			echo "When the load average exceeds the core count (2) the two tools may have had"
@@ -495,6 +506,7 @@ if [ -n "$PARTIAL" ]; then
 			fixed_header
 			for k in $PEERS_ONLY; do
 				if [ "$k" = head ]; then r=$RES; else r=$MESH_RES; fi
+				k=${k%-$MESH_RES}
 				for entry in $MESHES; do [ "${entry%%:*}" = "$k" ] && fixed_row "$k" "$LIGHTABLE_TEST_DATA/${entry#*:}" "$W/peer-$k-$r-fixed" "$r"; done
 			done
 		fi
