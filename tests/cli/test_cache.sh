@@ -8,7 +8,8 @@
 # emptied or swapped are ignored and written again; where entries live
 # (.git/lightable/cache inside a repository, $XDG_CACHE_HOME/lightable
 # outside); --staged keyed by the staged blob, so a changed map is checked
-# again and the others are not; three runs at once filling one cache.
+# again and the others are not; three runs at once filling one cache;
+# --cache-size prunes the least recently used, never the run's own.
 . "$LIGHTABLE_ROOT/tests/cli/lib.sh"
 
 unset GIT_DIR GIT_INDEX_FILE GIT_WORK_TREE GIT_PREFIX
@@ -186,5 +187,23 @@ cp ../set/maps/lps_col.png textures/map3_col.png
 "$L" check --staged >../s_worktree.txt 2>&1
 check "--staged: a change in the working copy only is not what is checked" \
 	sh -c "[ \$(ls .git/lightable/cache | wc -l) = 5 ] && ! grep -q 'map3_col.png: error' ../s_worktree.txt"
+# -- --cache-size: the least recently used go, never this run's ------------------
+# 5 entries, of which the first of map2 is no longer staged; every one made
+# two days old, map1 staged again, so this run writes one and reads 3: a cap
+# of 0 keeps those 4 only (the old map1 and map2 go), and -v says so
+ls .git/lightable/cache >../s_five.txt
+touch -d '2 days ago' .git/lightable/cache/*
+oiiotool --pattern constant:color=0.6,0.5,0.4 128x128 3 -d uint8 -o textures/map1_col.png
+git add textures/map1_col.png
+"$L" check --staged -v --cache-size 0 >../s_pruned.txt 2>&1
+ls .git/lightable/cache >../s_four.txt
+check "--cache-size 0: the 4 entries this run used are left, the 2 others removed" \
+	sh -c "[ \$(grep -c . ../s_four.txt) = 4 ] && [ \$(grep -c -v -x -F -f ../s_four.txt ../s_five.txt) = 2 ]"
+check "--cache-size: -v says what it removed" grep -q 'cache: 2 results used least recently removed' ../s_pruned.txt
+oiiotool --pattern constant:color=0.6,0.5,0.3 128x128 3 -d uint8 -o textures/map1_col.png
+git add textures/map1_col.png
+"$L" check --staged >../s_pruned2.txt 2>&1
+check "--cache-size: the default (1024 MiB) keeps every entry" sh -c "[ \$(ls .git/lightable/cache | wc -l) = 5 ]"
 cd "$top"
+expect_error "--cache-size -1 is a usage error" cache-size "" -- check --cache-size -1 set/odd_col.png
 finish

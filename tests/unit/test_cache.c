@@ -4,13 +4,16 @@
  * input field in the key; entries that are cut short, flipped, padded,
  * renamed, empty or not files at all read as misses and are written again;
  * a payload whose counts or names are out of range refused even with a
- * good CRC.
+ * good CRC; the folder pruned least recently used first.
  */
+#define _GNU_SOURCE
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include "check/cache.h"
 #include "check/checks.h"
@@ -396,6 +399,101 @@ static void file_digest_is_sha256(void)
 	scratch_close();
 }
 
+/* dir/name, size bytes, last used age seconds ago */
+static void aged_file(const char *dir, const char *name, size_t size, time_t age)
+{
+	char path[800];
+	unsigned char *zero = calloc(size ? size : 1, 1);
+	struct timespec t[2];
+
+	snprintf(path, sizeof(path), "%s/%s", dir, name);
+	write_bytes(path, zero, size);
+	free(zero);
+	t[0].tv_sec = t[1].tv_sec = time(NULL) - age;
+	t[0].tv_nsec = t[1].tv_nsec = 0;
+	CHECK(utimensat(AT_FDCWD, path, t, 0) == 0);
+}
+
+static int exists_in(const char *dir, const char *name)
+{
+	char path[800];
+
+	snprintf(path, sizeof(path), "%s/%s", dir, name);
+	return access(path, F_OK) == 0;
+}
+
+/*
+ * Least recently used first, down to the cap; never this run's entries
+ * (used at or after since), nor files not named like entries; dead
+ * temporaries after an hour; a hit counts as a use.
+ */
+static void prune_drops_least_recently_used(void)
+{
+	struct check_file f, back;
+	struct error err = ERROR_INIT;
+	char dir[600], old1[80], old2[80], mid[80], young[80], tmp_dead[90], tmp_live[90];
+	unsigned long long kept = 0;
+	int removed = -1;
+	time_t now = time(NULL);
+
+	scratch_open("lt-prune");
+	snprintf(dir, sizeof(dir), "%s/cache", scratch);
+	CHECK(mkdir(dir, 0755) == 0);
+	/* four entries of 1000 bytes: 4000 in all */
+	snprintf(old1, sizeof(old1), "%.63s1", key_a);
+	snprintf(old2, sizeof(old2), "%.63s2", key_a);
+	snprintf(mid, sizeof(mid), "%.63s3", key_a);
+	snprintf(young, sizeof(young), "%.63s4", key_a);
+	aged_file(dir, old1, 1000, 4000);
+	aged_file(dir, old2, 1000, 3000);
+	aged_file(dir, mid, 1000, 2000);
+	aged_file(dir, young, 1000, 0);		/* this run's */
+	snprintf(tmp_dead, sizeof(tmp_dead), "%s.tmpAbC123", key_b);
+	snprintf(tmp_live, sizeof(tmp_live), "%s.tmpXyZ789", key_a);
+	aged_file(dir, tmp_dead, 500, 2 * 3600);	/* a killed run's */
+	aged_file(dir, tmp_live, 500, 10);		/* a run writing now */
+	aged_file(dir, "README", 100, 5 * 3600);	/* not ours: never touched */
+	aged_file(dir, "0123", 100, 5 * 3600);
+
+	/* within the cap: only the dead temporary goes */
+	CHECK_OK(check_cache_prune(dir, 4000, now - 60, &removed, &kept, &err), &err);
+	CHECK(removed == 1 && kept == 4000);
+	CHECK(!exists_in(dir, tmp_dead) && exists_in(dir, tmp_live));
+	/* 2500: the two oldest go (3000 left is still over, 2000 is not) */
+	CHECK_OK(check_cache_prune(dir, 2500, now - 60, &removed, &kept, &err), &err);
+	CHECK(removed == 2 && kept == 2000);
+	CHECK(!exists_in(dir, old1) && !exists_in(dir, old2) && exists_in(dir, mid) && exists_in(dir, young));
+	/* a cap of 0 still keeps this run's entry */
+	CHECK_OK(check_cache_prune(dir, 0, now - 60, &removed, &kept, &err), &err);
+	CHECK(removed == 1 && kept == 1000 && !exists_in(dir, mid) && exists_in(dir, young));
+	CHECK(exists_in(dir, "README") && exists_in(dir, "0123") && exists_in(dir, tmp_live));
+	/* a missing folder is an empty one */
+	CHECK_OK(check_cache_prune("/nonexistent/lt-cache", 0, now, &removed, &kept, &err), &err);
+	CHECK(removed == 0 && kept == 0);
+
+	/* a hit is a use: the entry read last outlives one written later */
+	CHECK(checked_file(&f) == 0);
+	CHECK_OK(check_cache_store(dir, key_a, &f, &err), &err);
+	CHECK_OK(check_cache_store(dir, key_b, &f, &err), &err);
+	{
+		char pa[700];
+		struct timespec t[2] = { { now - 200, 0 }, { now - 200, 0 } };
+
+		snprintf(pa, sizeof(pa), "%s/%s", dir, key_a);
+		CHECK(utimensat(AT_FDCWD, pa, t, 0) == 0);	/* a written long ago */
+		snprintf(pa, sizeof(pa), "%s/%s", dir, key_b);
+		t[0].tv_sec = t[1].tv_sec = now - 100;
+		CHECK(utimensat(AT_FDCWD, pa, t, 0) == 0);	/* b after it */
+	}
+	memset(&back, 0, sizeof(back));
+	CHECK(check_cache_load(dir, key_a, &back, NULL, 0) == 1);	/* a read now */
+	check_file_release(&back);
+	CHECK_OK(check_cache_prune(dir, 0, now - 60, &removed, &kept, &err), &err);
+	CHECK(exists_in(dir, key_a) && !exists_in(dir, key_b) && exists_in(dir, young));
+	check_file_release(&f);
+	scratch_close();
+}
+
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = {
@@ -404,6 +502,7 @@ int main(int argc, char **argv)
 		T(corrupt_entries_are_misses_and_rewritten),
 		T(every_input_field_is_in_the_key),
 		T(file_digest_is_sha256),
+		T(prune_drops_least_recently_used),
 	};
 	const char *root = getenv("LIGHTABLE_ROOT");
 	int rc;

@@ -7,6 +7,7 @@
  */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -18,6 +19,7 @@
 #include <zlib.h>
 #include "check/cache.h"
 #include "core/fsutil.h"
+#include "core/grow.h"
 
 static const unsigned char entry_magic[8] = { 'L', 'T', 'C', 'H', 'E', 'C', 'K', 1 };
 #define HEADER_BYTES (8 + 64 + 8)
@@ -583,6 +585,8 @@ int check_cache_load(const char *dir, const char *key, struct check_file *out, c
 	else	/* a payload that does not parse: decode says why */
 		hit = check_cache_decode(buf + HEADER_BYTES, (size_t)payload, out, why, whysize) == 0;
 	free(buf);
+	if (hit)	/* used now: the last an LRU prune removes (a read-only folder only prunes worse) */
+		utimensat(AT_FDCWD, path, NULL, 0);
 	if (bad && why)
 		snprintf(why, whysize, "%s", bad);
 	return hit;
@@ -642,4 +646,97 @@ int check_cache_store(const char *dir, const char *key, const struct check_file 
 		unlink(tmp);
 	free(w.buf);
 	return rc;
+}
+
+/* ---- pruning ---------------------------------------------------------------- */
+
+#define TEMP_AGE_MAX 3600		/* seconds: no entry takes an hour to write */
+
+static int is_hex64(const char *name)
+{
+	int i;
+
+	for (i = 0; i < 64; i++)
+		if (!((name[i] >= '0' && name[i] <= '9') || (name[i] >= 'a' && name[i] <= 'f')))
+			return 0;
+	return 1;
+}
+
+struct pruned { char name[CHECK_CACHE_KEY_HEX]; struct timespec used; unsigned long long bytes; };
+
+static int by_use(const void *a, const void *b)
+{
+	const struct pruned *x = a, *y = b;
+
+	if (x->used.tv_sec != y->used.tv_sec)
+		return x->used.tv_sec < y->used.tv_sec ? -1 : 1;
+	if (x->used.tv_nsec != y->used.tv_nsec)
+		return x->used.tv_nsec < y->used.tv_nsec ? -1 : 1;
+	return strcmp(x->name, y->name);	/* a total order */
+}
+
+int check_cache_prune(const char *dir, unsigned long long max_bytes, time_t since, int *removed,
+		      unsigned long long *kept_bytes, struct error *err)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	struct pruned *list = NULL;
+	size_t n = 0, cap = 0, i;
+	unsigned long long total = 0;
+	time_t now = time(NULL);
+	int gone = 0;
+
+	if (removed)
+		*removed = 0;
+	if (kept_bytes)
+		*kept_bytes = 0;
+	if (!d) {
+		if (errno == ENOENT)
+			return 0;
+		return error_set(err, ERR_IO, "cannot read the cache folder '%s': %s", dir, strerror(errno));
+	}
+	while ((e = readdir(d))) {
+		size_t len = strlen(e->d_name);
+		struct stat st;
+
+		if (len < 64 || !is_hex64(e->d_name) || (len != 64 && (len != 64 + 4 + 6 ||
+		    strncmp(e->d_name + 64, ".tmp", 4))))
+			continue;
+		if (fstatat(dirfd(d), e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+			continue;
+		if (len != 64) {	/* a temporary: its writer's rename never came */
+			if (st.st_mtime < now - TEMP_AGE_MAX && unlinkat(dirfd(d), e->d_name, 0) == 0)
+				gone++;
+			continue;
+		}
+		if (array_grow((void **)&list, &cap, n + 1, sizeof(*list))) {
+			closedir(d);
+			free(list);
+			return error_set(err, ERR_NOMEM, "out of memory reading the cache folder '%s'", dir);
+		}
+		memcpy(list[n].name, e->d_name, 64);
+		list[n].name[64] = '\0';
+		list[n].used = st.st_mtim;
+		list[n].bytes = (unsigned long long)st.st_size;
+		total += list[n].bytes;
+		n++;
+	}
+	if (total > max_bytes && n) {
+		qsort(list, n, sizeof(*list), by_use);
+		for (i = 0; i < n && total > max_bytes; i++) {
+			if (list[i].used.tv_sec >= since)
+				break;	/* sorted: the rest are this run's too */
+			if (unlinkat(dirfd(d), list[i].name, 0) == 0 || errno == ENOENT) {
+				total -= list[i].bytes;	/* ENOENT: a run at the same time pruned it */
+				gone++;
+			}
+		}
+	}
+	closedir(d);
+	free(list);
+	if (removed)
+		*removed = gone;
+	if (kept_bytes)
+		*kept_bytes = total;
+	return 0;
 }

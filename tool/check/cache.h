@@ -21,7 +21,9 @@
  * as this build lays them out; the key includes the build id, so only the
  * build that wrote an entry ever reads it.  Writes go to a temporary file
  * in the same folder, then rename(2): a reader sees a whole entry or
- * none, and runs at the same time cannot mix theirs.
+ * none, and runs at the same time cannot mix theirs.  The folder is kept
+ * within a size by dropping the least recently used entries
+ * (check_cache_prune), as every key a rebuilt tool makes is new.
  *
  * Where the folder is (.git/lightable/cache, $XDG_CACHE_HOME/lightable)
  * is the command's choice (cli/cmd_check.c); this file only reads and
@@ -31,6 +33,7 @@
 #define LT_CHECK_CACHE_H
 
 #include <stddef.h>
+#include <time.h>
 #include "check/checks.h"
 #include "core/error.h"
 #include "core/mesh.h"
@@ -78,5 +81,19 @@ int check_cache_decode(const unsigned char *buf, size_t len, struct check_file *
 int check_cache_load(const char *dir, const char *key, struct check_file *out, char *why, size_t whysize);
 /* Writes the entry for key atomically; dir is created when missing. */
 int check_cache_store(const char *dir, const char *key, const struct check_file *f, struct error *err);
+
+/*
+ * Keeps dir within max_bytes, least recently used first: an entry's
+ * mtime is when it was written or last read (check_cache_load touches a
+ * hit), and none used at or after since (the running check's own) is
+ * removed, so a cap smaller than one run's entries only empties the
+ * older ones.  Temporaries a killed run left (an entry's name and
+ * ".tmp" and six characters) go once they are an hour old.  Only files
+ * named like entries or their temporaries are ever removed.  What is
+ * left, into *kept_bytes, and how many were removed, into *removed (both
+ * optional).  A missing dir is empty.
+ */
+int check_cache_prune(const char *dir, unsigned long long max_bytes, time_t since, int *removed,
+		      unsigned long long *kept_bytes, struct error *err);
 
 #endif

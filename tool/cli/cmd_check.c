@@ -24,6 +24,7 @@
 #include <string.h>
 #include <strings.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 #include "check/cache.h"
 #include "check/checks.h"
@@ -48,6 +49,7 @@ struct check_args {
 	const char **materials;		/* --material */
 	int nmaterials;
 	int no_default_rules, no_recurse, no_cache;
+	long cache_mib;			/* --cache-size */
 	enum report_format format;
 	int cast, staged, threads;
 	long long max_pixels;
@@ -75,6 +77,7 @@ struct check_ctx {
 	int staged_loaded;
 	struct job *jobs;
 	char cache_dir[4096];		/* "" = no cache */
+	time_t started;			/* entries used from then on are this run's: never pruned */
 	char tool_id[512];		/* version, build id and libraries: part of every key */
 	unsigned char color_digest[CHECK_CACHE_DIGEST];	/* the colour config's content */
 	unsigned char (*mesh_digest)[CHECK_CACHE_DIGEST];	/* per inputs.assets[] with a mesh */
@@ -82,8 +85,11 @@ struct check_ctx {
 
 /* ---- options ---------------------------------------------------------- */
 
+#define CACHE_MIB_DEFAULT 1024		/* about a thousand maps' results (docs/precommit.md) */
+
 enum { O_RULES = 256, O_NO_DEFAULT_RULES, O_FORMAT, O_HTML, O_CAST, O_RIG, O_STAGED, O_AO, O_MESH,
-       O_MATERIAL, O_NO_RECURSE, O_COLORSPACE, O_COLORCONFIG, O_MAX_PIXELS, O_THREADS, O_NO_CACHE };
+       O_MATERIAL, O_NO_RECURSE, O_COLORSPACE, O_COLORCONFIG, O_MAX_PIXELS, O_THREADS, O_NO_CACHE,
+       O_CACHE_SIZE };
 
 static const struct cli_option check_options[] = {
 	{ "rules", 0, "FILE|DIR", O_RULES, "rules over the defaults: a file, or a directory of *.rules\n"
@@ -106,6 +112,8 @@ static const struct cli_option check_options[] = {
 	{ "threads", 0, "N", O_THREADS, "files checked at once, 0 = all cores (default 0)" },
 	{ "no-cache", 0, NULL, O_NO_CACHE, "check every file again: neither read nor write the results\n"
 	  "kept in .git/lightable (or $XDG_CACHE_HOME/lightable)" },
+	{ "cache-size", 0, "MIB", O_CACHE_SIZE, "keep that folder within MIB mebibytes, dropping the results\n"
+	  "used least recently (default 1024; about 1 MiB a map)" },
 	{ "quiet", 'q', NULL, CLI_ID_QUIET, "print errors only, no summary" },
 	{ "verbose", 'v', NULL, CLI_ID_VERBOSE, "also print info findings, measurements and the cast table" },
 	CLI_OPT_HELP,
@@ -167,6 +175,11 @@ static int on_check_option(void *ctx, int id, const char *value)
 			return cli_usage_error("check", "--max-pixels takes a pixel count >= 1, not '%s'", value);
 		a->max_pixels = v;
 		break;
+	case O_CACHE_SIZE:
+		if (cli_parse_int(value, 0, 1L << 30, &v))
+			return cli_usage_error("check", "--cache-size takes mebibytes >= 0, not '%s'", value);
+		a->cache_mib = v;
+		break;
 	case O_THREADS:
 		if (cli_parse_int(value, 0, 4096, &v))
 			return cli_usage_error("check", "--threads takes a count >= 0, not '%s'", value);
@@ -190,6 +203,7 @@ static int parse_args(int argc, char **argv, struct check_args *a)
 	int first;
 
 	memset(a, 0, sizeof(*a));
+	a->cache_mib = CACHE_MIB_DEFAULT;
 	/* repeatable options: never more values than arguments */
 	a->rules_paths = calloc((size_t)argc + 1, sizeof(*a->rules_paths));
 	a->materials = calloc((size_t)argc + 1, sizeof(*a->materials));
@@ -673,6 +687,23 @@ static void run_check(struct check_ctx *c, int i, struct check_file *out, const 
 		check_cache_store(c->cache_dir, key, out, &ignored);
 }
 
+/*
+ * After a run that wrote entries: the folder back within --cache-size.
+ * Every rebuild of the tool makes every key new, so without this the
+ * folder only grows.  A prune that fails is only a fuller folder.
+ */
+static void prune_cache(struct check_ctx *c)
+{
+	struct error ignored = ERROR_INIT;
+	unsigned long long kept = 0;
+	int removed = 0;
+
+	if (check_cache_prune(c->cache_dir, (unsigned long long)c->args->cache_mib << 20, c->started,
+			      &removed, &kept, &ignored) == 0 && removed && cli_verbosity >= 2)
+		fprintf(stderr, "lightable: cache: %d result%s used least recently removed, %.1f MiB kept in '%s'\n",
+			removed, removed == 1 ? "" : "s", (double)kept / (1 << 20), c->cache_dir);
+}
+
 /* 1 when file i's result came from the cache; else its key ("" = none) for run_check. */
 static int from_cache(struct check_ctx *c, int i, struct check_file *out, char key[CHECK_CACHE_KEY_HEX])
 {
@@ -749,6 +780,8 @@ static int run_all(struct check_ctx *c, struct check_run *run, int threads, stru
 		for (k = 0; k < nmiss; k++)
 			run_check(c, order[k].index, &run->files[order[k].index], keys[order[k].index], 1);
 	}
+	if (nmiss && c->cache_dir[0])
+		prune_cache(c);
 	free(order);
 	free(keys);
 	free(miss);
@@ -875,6 +908,7 @@ int cmd_check(int argc, char **argv)
 		return status < 0 ? EXIT_OK : status;
 	}
 	c.args = &args;
+	c.started = time(NULL);
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
 	cli_warm_up(threads, 0);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
