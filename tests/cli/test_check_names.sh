@@ -3,7 +3,8 @@
 # knows the names and packings artists' files have (issue 8).  On generated
 # maps (no real data needed): the role every naming convention of
 # docs/rules.md gives and the near misses that must give none; "not
-# checked" in every report format and its exit status; folders; an OBJ's
+# checked" in every report format and its exit status; folders (and the
+# meshes and assets in them); an OBJ's
 # MTL giving roles, and a missing MTL or texture; --mesh with --material;
 # lightable info; packed ORM maps; metal-aware darkness; a JPEG named .png;
 # the docs' own rules example.  Then the real assets of ../shared/data under
@@ -123,6 +124,28 @@ expect_error "an MTL naming a missing texture" "notex/model.mtl:3: cannot open d
 check "an MTL naming a missing texture: one line per map, each naming the MTL line" \
 	sh -c "[ \$(grep -c .  stderr.txt) = 2 ] && grep -q 'notex/model.mtl:7: cannot open normal map' stderr.txt"
 
+# a folder checks as its owner keeps it: an OBJ's MTL and an .asset give roles and
+# UVs to the maps they name; the images none names are listed by their names
+mkdir -p char/mesh char/tex char/plain && cp model.obj char/mesh/ && cp body_tex.png bumps.png char/tex/
+sed 's|map_Kd |map_Kd ../tex/|; s|-bm 1 |-bm 1 ../tex/|' model.mtl >char/mesh/model.mtl
+map char/tex/Extra_D.png
+map char/tex/notes.png
+grep -v mtllib model.obj >char/plain/collision.obj	# a mesh without maps: just a mesh
+"$L" check --format json char >char.json 2>stderr.txt
+check "folder: its OBJ's MTL gives roles and UVs, each map once; the others by name; a mesh without MTL left out" \
+	test "$(json_get char.json "[(f['path'], f['role'], f['asset'], f['checked']) for f in r['files']]")" = \
+	"[('char/tex/body_tex.png', 'diffuse', 'char/mesh/model.obj', True), ('char/tex/bumps.png', 'normal', 'char/mesh/model.obj', True), ('char/tex/Extra_D.png', 'diffuse', None, True), ('char/tex/notes.png', None, None, False)]"
+check "folder: the MTL's diffuse is checked over the mesh's UVs (half of it dark, as 'check model.obj')" \
+	test "$(json_get char.json "(float(r['files'][0]['measurements']['coverage']), float(r['files'][0]['measurements']['dark_fraction']))")" = "(1.0, 0.5)"
+printf '[asset]\nmesh = mesh/model.obj\n[material A]\nrole = skin\ndiffuse = tex/body_tex.png\n' >char/hero.asset
+"$L" check --format json char >char2.json 2>stderr.txt
+check "folder: an .asset first; the OBJ it uses is not read again through its MTL" \
+	test "$(json_get char2.json "[(f['path'], f['role'], f['asset']) for f in r['files']]")" = \
+	"[('char/tex/body_tex.png', 'diffuse', 'char/hero.asset'), ('char/tex/Extra_D.png', 'diffuse', None), ('char/tex/bumps.png', None, None), ('char/tex/notes.png', None, None)]"
+rm char/hero.asset && rm char/mesh/model.mtl
+expect_error "folder: an OBJ whose MTL is missing is an error naming both" "cannot open the MTL file 'char/mesh/model.mtl' that 'char/mesh/model.obj' names" "" -- check --format json char
+check "folder: ... and the folder's images are still checked" grep -q "Extra_D.png" stdout.txt
+
 # --mesh with --material: only that material's faces
 cp body_tex.png body_D.png
 "$L" check --format json --mesh model.obj --material A body_D.png >a.json 2>/dev/null
@@ -219,6 +242,10 @@ check "real data: the six no name gives a map role are reported not checked" \
 check "real data: sergei.obj's MTL makes its TGAs diffuse maps, checked over its UVs (coverage < 1)" \
 	test "$(json_get sergei.json "[(f['path'].split('/')[-1], f['role'], f['material'], f['measurements']['coverage'] < 0.8) for f in r['files']]")" = \
 	"[('skin.tga', 'diffuse', 'skin', True), ('face.tga', 'diffuse', 'face', True), ('hairs.tga', 'diffuse', 'hairs', True)]"
+"$L" check --format json "$DATA/openarena-sergei" >sergei_folder.json 2>/dev/null
+check "real data: the sergei folder as it ships: obj/sergei.obj's MTL makes original/*.tga diffuse maps of their materials; the PNG copies no name gives a role are not checked" \
+	test "$(json_get sergei_folder.json "[(f['path'].split('openarena-sergei/')[-1], f['role'], f['material']) for f in r['files']]")" = \
+	"[('original/skin.tga', 'diffuse', 'skin'), ('original/face.tga', 'diffuse', 'face'), ('original/hairs.tga', 'diffuse', 'hairs'), ('check_render.png', None, None), ('textures_png/face.png', None, None), ('textures_png/hairs.png', None, None), ('textures_png/skin.png', None, None)]"
 B=$DATA/water-bottle
 printf '[asset]\nmesh = %s\n[material M_WaterBottle_MR]\ndiffuse = %s\norm = %s\n' "$B/obj/WaterBottle.obj" \
 	"$B/original/glTF/PF_WaterBottle_MR_baseColor.png" "$B/original/glTF/PF_WaterBottle_MR_occlusionRoughnessMetallic.png" >bottle.asset

@@ -3,7 +3,8 @@
  *
  * A folder is walked in name order (hidden entries and symlinked folders
  * skipped, so a link loop cannot recurse); an asset or mesh goes through
- * input_asset_open() and asset_expand(), one entry per expanded map.
+ * input_asset_open() and asset_expand(), one entry per expanded map, and
+ * so do the assets and OBJ meshes a folder holds, before its images.
  */
 #define _GNU_SOURCE
 #include <dirent.h>
@@ -14,6 +15,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 #include "core/fsutil.h"
+#include "core/grow.h"
 #include "io/inputs.h"
 #include "io/mesh_io.h"
 
@@ -156,14 +158,50 @@ static int compare_names(const void *a, const void *b)
 	return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-/* The images below dir, in name order; *added counts them. */
-static int add_folder(struct input_set *set, const char *dir, int depth, int *added, struct error *err)
+/* A folder's files, by kind, in walk order (name order, depth first). */
+struct folder_files {
+	char **images, **assets, **meshes;
+	int nimages, nassets, nmeshes;
+	size_t capimages, capassets, capmeshes;
+};
+
+static int push_name(char ***v, int *n, size_t *cap, char *name)
+{
+	if (array_grow((void **)v, cap, (size_t)*n + 1, sizeof(**v)))
+		return -1;
+	(*v)[(*n)++] = name;
+	return 0;
+}
+
+static void folder_files_release(struct folder_files *ff)
+{
+	int i;
+
+	for (i = 0; i < ff->nimages; i++)
+		free(ff->images[i]);
+	for (i = 0; i < ff->nassets; i++)
+		free(ff->assets[i]);
+	for (i = 0; i < ff->nmeshes; i++)
+		free(ff->meshes[i]);
+	free(ff->images);
+	free(ff->assets);
+	free(ff->meshes);
+	memset(ff, 0, sizeof(*ff));
+}
+
+/*
+ * The images, .asset manifests and OBJ meshes below dir into ff (a mesh
+ * in another format names no maps: it is left out).  A folder that
+ * cannot be opened is an entry's error.
+ */
+static int walk_folder(struct input_set *set, const char *dir, int depth, struct folder_files *ff,
+		       struct error *err)
 {
 	DIR *d = opendir(dir);
 	struct dirent *e;
 	char **names = NULL;
-	int n = 0, cap = 0, i, rc = 0;
-	size_t dlen = strlen(dir);
+	int n = 0, i, rc = 0;
+	size_t cap = 0, dlen = strlen(dir);
 
 	if (!d) {
 		struct error why = ERROR_INIT;
@@ -172,42 +210,48 @@ static int add_folder(struct input_set *set, const char *dir, int depth, int *ad
 		return add_error(set, dir, &why, err);
 	}
 	while ((e = readdir(d)) != NULL) {
+		char *name;
+
 		if (e->d_name[0] == '.')
 			continue;
-		if (n == cap) {
-			char **grown = realloc(names, (size_t)(cap ? 2 * cap : 32) * sizeof(*grown));
-
-			if (!grown) {
-				rc = error_set(err, ERR_NOMEM, "out of memory listing '%s'", dir);
-				break;
-			}
-			names = grown;
-			cap = cap ? 2 * cap : 32;
-		}
-		if (asprintf(&names[n], "%s%s%s", dir, dlen && dir[dlen - 1] == '/' ? "" : "/", e->d_name) < 0) {
+		if (asprintf(&name, "%s%s%s", dir, dlen && dir[dlen - 1] == '/' ? "" : "/", e->d_name) < 0 ||
+		    push_name(&names, &n, &cap, name)) {
 			rc = error_set(err, ERR_NOMEM, "out of memory listing '%s'", dir);
 			break;
 		}
-		n++;
 	}
 	closedir(d);
 	if (!rc)
 		qsort(names, (size_t)n, sizeof(*names), compare_names);
-	for (i = 0; i < n && !rc; i++) {
+	for (i = 0; i < n; i++) {
 		struct stat lst;
+		enum input_kind kind;
+		char *keep = NULL;
 
-		if (lstat(names[i], &lst) != 0)
+		if (rc || lstat(names[i], &lst) != 0) {
+			free(names[i]);
 			continue;
+		}
 		if (S_ISDIR(lst.st_mode)) {	/* a symlink to a folder is lstat'ed as a link: skipped */
 			if (depth < FOLDER_DEPTH_MAX)
-				rc = add_folder(set, names[i], depth + 1, added, err);
-		} else if (input_kind_of(names[i]) == INPUT_IMAGE) {
-			rc = add_image(set, names[i], err);
-			++*added;
+				rc = walk_folder(set, names[i], depth + 1, ff, err);
+			free(names[i]);
+			continue;
 		}
+		kind = input_kind_of(names[i]);
+		if (kind == INPUT_IMAGE)
+			rc = push_name(&ff->images, &ff->nimages, &ff->capimages, keep = names[i]);
+		else if (kind == INPUT_ASSET)
+			rc = push_name(&ff->assets, &ff->nassets, &ff->capassets, keep = names[i]);
+		else if (kind == INPUT_MESH && !strcasecmp(extension(names[i]), "obj"))
+			rc = push_name(&ff->meshes, &ff->nmeshes, &ff->capmeshes, keep = names[i]);
+		if (rc) {
+			rc = error_set(err, ERR_NOMEM, "out of memory listing '%s'", dir);
+			keep = NULL;
+		}
+		if (!keep)
+			free(names[i]);
 	}
-	for (i = 0; i < n; i++)
-		free(names[i]);
 	free(names);
 	return rc;
 }
@@ -273,6 +317,7 @@ static int open_mesh_asset(const char *path, const struct input_source *src, str
 	if (mesh_read(path, &out->mesh, err))
 		return -1;
 	out->has_mesh = 1;
+	out->names_no_map = 1;	/* until its MTL names one */
 	if (strcasecmp(extension(path), "obj"))
 		return error_set(err, ERR_FORMAT,
 				 "'%s' carries no materials or maps (only an OBJ names an MTL): name its maps in an .asset",
@@ -281,6 +326,7 @@ static int open_mesh_asset(const char *path, const struct input_source *src, str
 		return error_set(err, ERR_FORMAT,
 				 "'%s' names no MTL file (no mtllib line), so no maps to check: name its maps in an .asset",
 				 path);
+	out->names_no_map = 0;	/* an MTL that is not there names maps we cannot know */
 	if (out->mesh.mtl_missing && !file_exists(out->mesh.mtl_path))
 		return error_set(err, ERR_IO, "cannot open the MTL file '%s' that '%s' names: %s",
 				 out->mesh.mtl_path, path, strerror(ENOENT));
@@ -288,7 +334,8 @@ static int open_mesh_asset(const char *path, const struct input_source *src, str
 		return error_set(err, ERR_IO, "cannot open one of the MTL files that '%s' names (mtllib)", path);
 	if (asset_from_mesh(path, &out->mesh, &out->asset, err))
 		return -1;
-	if (!has_any_map(&out->asset))
+	out->names_no_map = !has_any_map(&out->asset);
+	if (out->names_no_map)
 		return error_set(err, ERR_FORMAT,
 				 "'%s' (the MTL of '%s') names no texture map (map_Kd, map_Bump or norm, map_Ks, map_d, map_Pm, map_Pr)",
 				 out->mesh.mtl_path, path);
@@ -523,8 +570,13 @@ static int add_problems(struct input_set *set, const struct input_asset *ia, str
 	return 0;
 }
 
+/*
+ * found_in_folder: a mesh found in a folder walk, not named, that names no
+ * map (no MTL, or one without maps) is just a mesh: left out, no error.
+ */
 static int add_asset(struct input_set *set, const char *path,
-		     int (*keep)(const char *map_path, void *ctx), void *ctx, struct error *err)
+		     int (*keep)(const char *map_path, void *ctx), void *ctx, int found_in_folder,
+		     struct error *err)
 {
 	struct input_asset *ia;
 	struct error why = ERROR_INIT;
@@ -536,6 +588,8 @@ static int add_asset(struct input_set *set, const char *path,
 	if (input_asset_open(path, set->opt.source, ia, &why)) {
 		if (why.code == ERR_NOMEM)
 			return error_set(err, why.code, "%s", why.msg);
+		if (found_in_folder && ia->names_no_map)
+			return 0;
 		return keep ? 0 : add_error(set, path, &why, err);
 	}
 	ai = set->nassets++;
@@ -615,10 +669,70 @@ int inputs_init(struct input_set *set, const struct input_options *opt, struct e
 	return 0;
 }
 
+/* The same file (both there): one inode. */
+static int same_file(const struct stat *a, const char *path)
+{
+	struct stat b;
+
+	return stat(path, &b) == 0 && a->st_dev == b.st_dev && a->st_ino == b.st_ino;
+}
+
+/* Whether entries [from, set->nfiles) list the file st is. */
+static int listed_since(const struct input_set *set, int from, const struct stat *st)
+{
+	int i;
+
+	for (i = from; i < set->nfiles; i++)
+		if (!set->files[i].error.code && same_file(st, set->files[i].path))
+			return 1;
+	return 0;
+}
+
+/*
+ * A folder as its owner keeps it: its .asset manifests first, then its
+ * OBJ meshes whose MTL names maps (not one an asset of the folder already
+ * uses), each as if named; then every image none of them lists, by its
+ * name's role.  So 'check char/' checks the maps of char/model.obj with
+ * their materials' UVs, as 'check char/model.obj' does.
+ */
+static int add_folder(struct input_set *set, const char *dir, struct error *err)
+{
+	struct folder_files ff;
+	int i, k, first = set->nfiles, first_asset = set->nassets, rc = 0;
+
+	memset(&ff, 0, sizeof(ff));
+	if (walk_folder(set, dir, 0, &ff, err)) {
+		folder_files_release(&ff);
+		return -1;
+	}
+	for (i = 0; !rc && i < ff.nassets; i++)
+		rc = add_asset(set, ff.assets[i], NULL, NULL, 0, err);
+	for (i = 0; !rc && i < ff.nmeshes; i++) {
+		struct stat st;
+		int used = 0;
+
+		if (stat(ff.meshes[i], &st) == 0)
+			for (k = first_asset; k < set->nassets && !used; k++)
+				used = set->assets[k].has_mesh && set->assets[k].asset.mesh[0] &&
+				       same_file(&st, set->assets[k].asset.mesh);
+		if (!used)
+			rc = add_asset(set, ff.meshes[i], NULL, NULL, 1, err);
+	}
+	for (i = 0; !rc && i < ff.nimages; i++) {
+		struct stat st;
+
+		if (stat(ff.images[i], &st) == 0 && listed_since(set, first, &st))
+			continue;	/* checked as its asset or MTL names it */
+		rc = add_image(set, ff.images[i], err);
+	}
+	folder_files_release(&ff);
+	return rc;
+}
+
 int inputs_add(struct input_set *set, const char *path, struct error *err)
 {
 	struct error why = ERROR_INIT;
-	int added = 0, before = set->nfiles;
+	int before = set->nfiles;
 
 	switch (input_kind_of(path)) {
 	case INPUT_FOLDER:
@@ -626,9 +740,9 @@ int inputs_add(struct input_set *set, const char *path, struct error *err)
 			error_set(&why, ERR_INVALID, "'%s' is a folder (--no-recurse: name its images)", path);
 			return add_error(set, path, &why, err);
 		}
-		if (add_folder(set, path, 0, &added, err))
+		if (add_folder(set, path, err))
 			return -1;
-		if (!added && set->nfiles == before) {
+		if (set->nfiles == before) {
 			error_set(&why, ERR_NOTFOUND, "no image files in folder '%s' (%s)", path,
 				  input_image_extensions());
 			return add_error(set, path, &why, err);
@@ -636,7 +750,7 @@ int inputs_add(struct input_set *set, const char *path, struct error *err)
 		return 0;
 	case INPUT_ASSET:
 	case INPUT_MESH:
-		return add_asset(set, path, NULL, NULL, err);
+		return add_asset(set, path, NULL, NULL, 0, err);
 	case INPUT_OTHER:
 		/* a name that is no file cannot be "unchecked for want of a role": it is not there */
 		if (!set->opt.source && !file_exists(path)) {
@@ -653,7 +767,7 @@ int inputs_add(struct input_set *set, const char *path, struct error *err)
 int inputs_add_asset_maps(struct input_set *set, const char *path,
 			  int (*keep)(const char *map_path, void *ctx), void *ctx, struct error *err)
 {
-	return add_asset(set, path, keep, ctx, err);
+	return add_asset(set, path, keep, ctx, 0, err);
 }
 
 void inputs_release(struct input_set *set)

@@ -1,7 +1,9 @@
 /*
  * inputs.h - what a command's PATHs name, as plain structs: images, .asset
- * manifests, meshes (with their MTL) and folders (their images,
- * recursively) become the list of files to check, each with the asset,
+ * manifests, meshes (with their MTL) and folders (recursively: their
+ * .asset manifests and OBJ meshes with an MTL that names maps, as if
+ * named, then the images none of those names) become the list of files
+ * to check, each with the asset,
  * material, mesh, triangles and companion maps (AO, metalness) it belongs
  * to.  check reads the list; render opens one asset or mesh with
  * input_asset_open().
@@ -61,6 +63,8 @@ struct input_asset {
 	struct asset_expansion x;	/* materials -> triangles -> maps */
 	struct input_problem *problems;	/* what is wrong but not fatal (a missing MTL for an asset, ...) */
 	int nproblems;
+	int names_no_map;		/* set when opening a bare mesh failed because it names no map
+					   (no MTL, or an MTL without maps): a folder's plain mesh */
 };
 
 struct input_problem {
