@@ -5,7 +5,8 @@
 # the staged blob is checked, not the working copy (both ways, and a
 # 'git commit PATH' that commits the working copy through a temporary
 # index); a foreign hook is never replaced without --force; the same
-# through the pre-commit framework and .pre-commit-hooks.yaml.
+# through the pre-commit framework and .pre-commit-hooks.yaml; the index's
+# assets, and OBJs with their MTL, give roles to the maps staged alone.
 . "$LIGHTABLE_ROOT/tests/cli/lib.sh"
 
 # keep the user's git configuration and any outer hook's environment out
@@ -136,6 +137,26 @@ check "...while the map alone has no role: not checked (exit 1), never passed" \
 (cd chars && "$LIGHTABLE" check --staged) >staged.out 2>&1
 check "...also from a subdirectory, named as git status shows it there" \
 	grep -q '^../maps/drake_body.png: error: darkness' staged.out
+
+# The same through a committed OBJ and its MTL (no .asset): the MTL names the
+# map, the OBJ beside it gives the material and UVs.
+(
+	mkdir "$top/repo3" && cd "$top/repo3" && git init -q . && mkdir -p model tex loose
+	printf 'mtllib hero.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nusemtl body\nf 1/1 2/2 3/3\nf 1/1 3/3 4/4\n' >model/hero.obj
+	printf 'newmtl body\nmap_Kd ../tex/hero_tex.png\n' >model/hero.mtl
+	printf 'newmtl body\nmap_Kd stray_tex.png\n' >loose/stray.mtl	# an MTL with no OBJ beside it
+	cp "$top/good_diffuse.png" tex/hero_tex.png
+	cp "$top/good_diffuse.png" loose/stray_tex.png
+	git add . && git commit -q -m "hero" >/dev/null 2>&1
+	cp "$top/bad_diffuse.png" tex/hero_tex.png
+	cp "$top/bad_diffuse.png" loose/stray_tex.png
+	git add tex loose
+	"$LIGHTABLE" check --staged --format json >"$top/mtl.json" 2>"$top/mtl.err"
+	echo $? >"$top/mtl.rc"
+)
+check "committed OBJ and MTL, edited map: refused, as the diffuse of the OBJ's material" \
+	test "$(cat "$top/mtl.rc") $(python3 -c "import json, sys; r=json.load(open(sys.argv[1])); print([(f['path'], f['role'], f.get('material'), f.get('asset'), [d['check'] for d in f['findings'] if d['severity'] == 'error']) for f in r['files']])" "$top/mtl.json")" = \
+	"1 [('loose/stray_tex.png', None, None, None, []), ('tex/hero_tex.png', 'diffuse', 'body', 'model/hero.obj', ['darkness'])]"
 
 # docs/precommit.md's example: a studio file of three lines changes three
 # things and keeps every default (the too-dark map still fails darkness)

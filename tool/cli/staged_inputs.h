@@ -1,6 +1,7 @@
 /*
  * staged_inputs.h - a staged commit as check inputs: the staged files
- * (cli/staged.h), the index's assets for the staged maps they name, and
+ * (cli/staged.h), the index's assets (and OBJ meshes with their MTL) for
+ * the staged maps they name, and
  * the repository's rules as the index has them.  Call both inside the
  * mirror (staged_enter), with the list as the inputs' source.
  */
@@ -14,7 +15,8 @@
 /*
  * Adds every staged image, asset and mesh to set: a staged map that an
  * index asset names (staged or committed) with that asset's roles, mesh
- * and companions, once.
+ * and companions, once; else one that an index MTL names, with the
+ * materials and UVs of the index OBJ beside it that names that MTL.
  */
 int staged_inputs_add(struct input_set *set, struct staged_list *list, struct error *err);
 /*
