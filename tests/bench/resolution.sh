@@ -1,7 +1,9 @@
 #!/bin/sh
 # resolution.sh - the '## resolution' section of docs/benchmarks.md: the
 # full confusion table of the effective resolution (issue 9) from
-# BUILD/bench/resolution on 256x256 centre crops of the real maps.
+# BUILD/bench/resolution on 256x256 centre crops of the real maps; then
+# three 2048 maps as check reads them (an original, a v-only and a
+# both-axes enlargement) with the sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -31,6 +33,41 @@ t0=$(date +%s)
 # shellcheck disable=SC2086
 "$BIN" "$CROP" $args >"$BENCH_SECTION_WORK/table.md"
 t1=$(date +%s)
+
+# Full size, as check reads it: the WaterBottle's 2048 base colour as it
+# is, enlarged 2x along v only, and Map-COL enlarged 2x in both axes, named
+# head_* (the face role: sharpness runs); the readings check -v prints, and
+# the sharpness measure's CPU (check minus check with sharpness off,
+# medians of REPEAT runs in turns).
+LT=$BUILD/lightable
+W=$BENCH_SECTION_WORK
+REPEAT=5
+[ "$BENCH_QUICK" = 1 ] && REPEAT=1
+mkdir -p "$W/full" "$W/rules-nosharp"
+cp "$BENCH_ROOT/rules/default.rules" "$W/rules-nosharp/"
+printf '[rule bench-no-sharpness]\nmatch = *\nsharpness.severity = off\n' >"$W/rules-nosharp/zz-bench.rules"
+BOTTLE=$DATA/water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png
+HEAD=$DATA/lee-perry-smith-head/original/Map-COL.jpg
+cp "$BOTTLE" "$W/full/head_bottle_diffuse.png"
+oiiotool "$BOTTLE" --resize 2048x1024 --resize 2048x2048 -o "$W/full/head_bottle_v2_diffuse.png" ||
+	bench_die "oiiotool failed"
+oiiotool "$HEAD" --resize 2048x2048 -o "$W/full/head_col_2x_diffuse.png" || bench_die "oiiotool failed"
+FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse"
+for m in $FULL; do
+	: >"$W/full/$m.all" && : >"$W/full/$m.off"
+done
+r=0
+while [ $r -lt $REPEAT ]; do
+	r=$((r + 1))
+	for m in $FULL; do
+		f=$W/full/$m.png
+		/usr/bin/time -f '%U %S' -a -o "$W/full/$m.all" "$LT" check --no-cache -v "$f" \
+			>"$W/full/$m.out" 2>&1 || true
+		/usr/bin/time -f '%U %S' -a -o "$W/full/$m.off" "$LT" check --no-cache \
+			--rules "$W/rules-nosharp" "$f" >/dev/null 2>&1 || true
+	done
+done
+median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }'; }
 {
 	echo "## resolution"
 	echo
@@ -44,4 +81,18 @@ t1=$(date +%s)
 	echo
 	echo "    build/bench/resolution $CROP ../shared/data/MAP[:normal] ...   # tests/bench/resolution.sh"
 	cat "$BENCH_SECTION_WORK/table.md"
+	echo
+	echo "Full size (\`lightable check -v --no-cache\`; the sharpness measure's CPU: check"
+	echo "minus check with sharpness off, medians of $REPEAT runs in turns, load $(cut -d' ' -f1-3 /proc/loadavg)):"
+	echo
+	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --resize 2048x1024 --resize 2048x2048 -o head_bottle_v2_diffuse.png"
+	echo "    oiiotool Map-COL.jpg --resize 2048x2048 -o head_col_2x_diffuse.png"
+	echo
+	echo "| map | reading | sharpness CPU, s |"
+	echo "|---|---|---:|"
+	for m in $FULL; do
+		reading=$(sed -n 's/.*effective resolution \([0-9.]*\) of nominal (\(u [0-9.]*, v [0-9.]*\)).*/\1 (\2)/p' "$W/full/$m.out" | head -n 1)
+		[ -n "$reading" ] || reading=$(sed -n 's/.*effective resolution \([0-9.]*\).*/\1/p' "$W/full/$m.out" | head -n 1)
+		echo "| $m.png | $reading | $(bench_calc "$(median_cpu "$W/full/$m.all") - $(median_cpu "$W/full/$m.off")") |"
+	done
 } >"$FRAG"
