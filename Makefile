@@ -47,7 +47,7 @@ endif
 # and what tests and benches add.
 DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
              libopenmesh-dev libembree-dev libinih-dev libcjson-dev \
-             libkissfft-dev libpng-dev fonts-dejavu-core
+             libkissfft-dev libpng-dev libopenexr-dev fonts-dejavu-core
 DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-commit
 DEPS_BENCH = $(DEPS_TEST) blender time
 
@@ -56,6 +56,9 @@ PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson 
 # (io/image_io_plugin.h): its ~260 libraries are loaded when an image is
 # read, not at every start.
 PKG_LIBS   := $(shell pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle libpng 2>/dev/null)
+# OpenEXR's C core alone (io/image_exr.c), not the C++ libraries its .pc
+# lists: libOpenEXRCore needs only libz
+EXR_LIBS   := $(filter -lOpenEXRCore%,$(shell pkg-config --libs OpenEXR 2>/dev/null))
 OIIO_LIBS  := $(shell pkg-config --libs OpenImageIO 2>/dev/null)
 # major.minor.patch, as the headers spell it (Debian's .pc says 2.4.7.1)
 OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null | cut -d. -f1-3)
@@ -65,7 +68,7 @@ OIIO_VERSION := $(shell pkg-config --modversion OpenImageIO 2>/dev/null | cut -d
 DEV_HEADERS = libopenimageio-dev:OpenImageIO/imageio.h libopencolorio-dev:OpenColorIO/OpenColorIO.h \
               libopenmesh-dev:OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh libembree-dev:embree3/rtcore.h \
               libinih-dev:ini.h libcjson-dev:cjson/cJSON.h libkissfft-dev:kissfft/kiss_fft.h \
-              libpng-dev:png.h
+              libpng-dev:png.h libopenexr-dev:OpenEXR/openexr.h
 
 CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' \
            -DLIGHTABLE_OIIO_VERSION='"$(OIIO_VERSION)"' -D_POSIX_C_SOURCE=200809L
@@ -74,7 +77,7 @@ CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
 # -O1: the linker's optimised hash tables; --as-needed: no DT_NEEDED for a
 # library nothing calls (docs/benchmarks.md, "Start-up")
 LDFLAGS  = -Wl,-O1 -Wl,--as-needed
-LDLIBS   = $(PKG_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
+LDLIBS   = $(PKG_LIBS) $(EXR_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
 
 TOOL_C   := $(sort $(wildcard tool/*/*.c))
 TOOL_CXX := $(filter-out tool/io/image_oiio.cpp,$(sort $(wildcard tool/io/*.cpp)))

@@ -10,6 +10,7 @@
 #include "cli/commands.h"
 #include "io/color.h"
 #include "io/image_io.h"
+#include "io/image_exr.h"
 #include "io/image_png.h"
 #include "io/mesh_io.h"
 
@@ -75,7 +76,8 @@ static void print_version(void)
 {
 	printf("lightable %s\n", LIGHTABLE_VERSION);
 	printf("  %s\n", image_io_version());
-	printf("  %s (PNG reads)\n", image_png_version());
+	printf("  %s (PNG reads and writes)\n", image_png_version());
+	printf("  %s (EXR writes)\n", image_exr_version());
 	printf("  %s\n", color_io_version());
 	printf("  %s\n", mesh_io_version());
 	printf("  Embree %s\n", RTC_VERSION_STRING);

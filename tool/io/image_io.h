@@ -1,6 +1,7 @@
 /*
  * image_io.h - image files through OpenImageIO (io/image_oiio.cpp), PNG
- * read through libpng (io/image_png.c).
+ * read through libpng (io/image_png.c), PNG, EXR and TGA written in C
+ * (io/image_native.h).
  *
  * Reads any format OpenImageIO reads into struct image (values as stored,
  * integers normalised to 0..1, row 0 = top) and tells the file's colour
@@ -127,6 +128,19 @@ int image_write_layers(const char *path, const struct image_layer *layers, int n
 int image_write_layers_into(const char *tmp, const char *path, const struct image_layer *layers,
 			    int nlayers, const struct image_write_options *opt,
 			    struct error *err) LT_NOEXCEPT;
+
+/*
+ * The writes above take .png, .exr and .tga to io/image_native.h (libpng,
+ * OpenEXRCore, our TGA writer: no OpenImageIO module), .tif to
+ * OpenImageIO; image_write_native() says which (1: native).  These two
+ * always take OpenImageIO, whatever the format: for the test that
+ * compares both writers.
+ */
+int image_write_native(const char *path) LT_NOEXCEPT;
+int image_write_oiio(const char *path, const struct image *img, const struct image_write_options *opt,
+		     struct error *err) LT_NOEXCEPT;
+int image_write_layers_oiio(const char *path, const struct image_layer *layers, int nlayers,
+			    const struct image_write_options *opt, struct error *err) LT_NOEXCEPT;
 
 /*
  * Reads the channels "<layer>.*" of a file's first subimage into img, in

@@ -11,7 +11,9 @@
  *
  * Reads of a file that starts with the PNG signature go to io/image_png.c
  * instead (libpng, the same results): a check of PNG maps never loads
- * the module.  Everything else, and every write, goes to the module.
+ * the module.  Writes of .png, .exr and .tga go to io/image_native.h
+ * (libpng, OpenEXRCore, our TGA writer; the same files): a bake never
+ * loads it either.  Everything else goes to the module.
  */
 #define _GNU_SOURCE
 #include <dlfcn.h>
@@ -23,6 +25,7 @@
 #include <unistd.h>
 #include "io/image_io.h"
 #include "io/image_io_plugin.h"
+#include "io/image_native.h"
 #include "io/image_png.h"
 
 static const struct image_io_table *table;
@@ -180,25 +183,50 @@ void image_u8_release(struct image_u8 *img)
 int image_write(const char *path, const struct image *img, const struct image_write_options *opt,
 		struct error *err)
 {
+	if (image_native_format(path))
+		return image_native_write(NULL, path, img, opt, err);
 	FORWARD(write(path, img, opt, err));
 }
 
 int image_write_into(const char *tmp, const char *path, const struct image *img,
 		     const struct image_write_options *opt, struct error *err)
 {
+	if (image_native_format(path))
+		return image_native_write(tmp, path, img, opt, err);
 	FORWARD(write_into(tmp, path, img, opt, err));
 }
 
 int image_write_layers(const char *path, const struct image_layer *layers, int nlayers,
 		       const struct image_write_options *opt, struct error *err)
 {
+	if (image_native_format(path))
+		return image_native_write_layers(NULL, path, layers, nlayers, opt, err);
 	FORWARD(write_layers(path, layers, nlayers, opt, err));
 }
 
 int image_write_layers_into(const char *tmp, const char *path, const struct image_layer *layers,
 			    int nlayers, const struct image_write_options *opt, struct error *err)
 {
+	if (image_native_format(path))
+		return image_native_write_layers(tmp, path, layers, nlayers, opt, err);
 	FORWARD(write_layers_into(tmp, path, layers, nlayers, opt, err));
+}
+
+int image_write_oiio(const char *path, const struct image *img, const struct image_write_options *opt,
+		     struct error *err)
+{
+	FORWARD(write(path, img, opt, err));
+}
+
+int image_write_layers_oiio(const char *path, const struct image_layer *layers, int nlayers,
+			    const struct image_write_options *opt, struct error *err)
+{
+	FORWARD(write_layers(path, layers, nlayers, opt, err));
+}
+
+int image_write_native(const char *path)
+{
+	return image_native_format(path);
 }
 
 int image_read_layer(const char *path, const char *layer, struct image *img, char *letters,

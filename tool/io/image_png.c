@@ -45,6 +45,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
+#include "io/image_native.h"
 #include "io/image_png.h"
 
 static const unsigned char png_signature[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
@@ -363,4 +364,163 @@ const char *image_png_version(void)
 	if (!text[0])
 		snprintf(text, sizeof(text), "libpng %s", png_get_libpng_ver(NULL));
 	return text;
+}
+
+/*
+ * Writing.  What OpenImageIO 2.4.7's PNG writer emits for the same call,
+ * measured on its files chunk by chunk: IHDR (8 or 16 bits, grey, grey +
+ * alpha, RGB, RGBA, not interlaced); for oiio:ColorSpace "sRGB" the sRGB
+ * chunk (intent 3) with its gAMA and cHRM (png_set_sRGB_gAMA_and_cHRM),
+ * for "linear" gAMA 1.0 and nothing else, for any other name no colour
+ * chunk; oFFs (0, 0) in pixels; tIME from a DateTime item; then a tEXt
+ * chunk "oiio:ColorSpace" with the name, and one per meta item in order,
+ * ImageDescription as "Description" and Artist as "Author" (PNG's
+ * keywords, PNG spec 11.3.4.2); "png:" items are writer options, not text:
+ * png:compressionLevel (zlib level, default 6) and png:filter (libpng's
+ * filter mask, default libpng's own choice), as OpenImageIO takes them.
+ */
+struct png_out {
+	FILE *fp;
+	char message[200];
+};
+
+static void on_write_error(png_structp png, png_const_charp msg)
+{
+	struct png_out *o = png_get_error_ptr(png);
+
+	snprintf(o->message, sizeof(o->message), "%s", msg);
+	png_longjmp(png, 1);
+}
+
+static const char *png_keyword(const char *name)
+{
+	if (!strcmp(name, "ImageDescription"))
+		return "Description";
+	if (!strcmp(name, "Artist"))
+		return "Author";
+	return name;
+}
+
+/* Everything libpng is told before the rows: longjmp()s to the caller's setjmp on failure. */
+static void png_header(png_structp png, png_infop pi, const struct image *img, int bits,
+		       const struct image_write_options *o, png_textp text, int *ntext)
+{
+	static const int colour[5] = { 0, PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
+				       PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA };
+	int i, n = 0, level = 6, when[6];
+
+	png_set_IHDR(png, pi, (png_uint_32)img->width, (png_uint_32)img->height, bits, colour[img->channels],
+		     PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+	if (o->colorspace && !strcmp(o->colorspace, "sRGB"))
+		png_set_sRGB_gAMA_and_cHRM(png, pi, PNG_sRGB_INTENT_ABSOLUTE);
+	else if (o->colorspace && !strcmp(o->colorspace, "linear"))
+		png_set_gAMA_fixed(png, pi, PNG_FP_1);
+	png_set_oFFs(png, pi, 0, 0, PNG_OFFSET_PIXEL);
+	if (o->colorspace && *o->colorspace) {
+		text[n].compression = PNG_TEXT_COMPRESSION_NONE;
+		text[n].key = (png_charp)"oiio:ColorSpace";
+		text[n].text = (png_charp)o->colorspace;
+		n++;
+	}
+	for (i = 0; i < o->nmeta; i++) {
+		const char *key = o->meta[i].name, *value = o->meta[i].value;
+
+		if (!key || !*key || !value)
+			continue;
+		if (!strcmp(key, "png:compressionLevel")) {
+			level = atoi(value);
+		} else if (!strcmp(key, "png:filter")) {
+			png_set_filter(png, PNG_FILTER_TYPE_BASE, atoi(value));
+		} else if (!strcmp(key, "DateTime") && !image_native_datetime(value, when)) {
+			png_time t = { (png_uint_16)when[0], (png_byte)when[1], (png_byte)when[2],
+				       (png_byte)when[3], (png_byte)when[4], (png_byte)when[5] };
+
+			png_set_tIME(png, pi, &t);
+		} else if (strncmp(key, "png:", 4) && strcmp(key, "DateTime")) {
+			text[n].compression = PNG_TEXT_COMPRESSION_NONE;
+			text[n].key = (png_charp)png_keyword(key);
+			text[n].text = (png_charp)value;
+			n++;
+		}
+	}
+	png_set_compression_level(png, level < 0 ? 0 : level > 9 ? 9 : level);
+	if (n)
+		png_set_text(png, pi, text, n);
+	*ntext = n;
+}
+
+/* libpng's part of a write, apart so that no local of the caller lives across its longjmp(). */
+static int png_encode(struct png_out *out, const struct image *img, int bits,
+		      const struct image_write_options *opt, png_textp text, png_bytep *rows)
+{
+	png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, out, on_write_error, on_warning);
+	png_infop pi = png ? png_create_info_struct(png) : NULL;
+	int ntext = 0, ok = 0;
+
+	if (!png || !pi) {
+		png_destroy_write_struct(&png, pi ? &pi : NULL);
+		return 0;
+	}
+	if (!setjmp(png_jmpbuf(png))) {
+		png_init_io(png, out->fp);
+		png_header(png, pi, img, bits, opt, text, &ntext);
+		png_write_info(png, pi);
+#if __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+		if (bits == 16)
+			png_set_swap(png);	/* PNG's samples are big-endian (PNG spec 7.1) */
+#endif
+		png_write_image(png, rows);
+		png_write_end(png, pi);
+		ok = 1;
+	}
+	png_destroy_write_struct(&png, &pi);
+	return ok;
+}
+
+int image_png_write(const char *tmp, const char *path, const struct image *img, enum pixel_type type,
+		    const struct image_write_options *opt, struct error *err)
+{
+	struct png_out out;
+	png_textp text;
+	unsigned char *bytes = NULL;
+	unsigned short *words = NULL;
+	png_bytep *rows;
+	int y, bits = type == PIXEL_U8 ? 8 : 16, ok;
+	size_t stride = (size_t)img->width * (size_t)img->channels * (size_t)(bits / 8);
+
+	if (type == PIXEL_U8)
+		bytes = image_native_u8(path, img, opt->dither, err);
+	else
+		words = image_native_u16(path, img, err);
+	if (!bytes && !words)
+		return -1;
+	text = calloc((size_t)opt->nmeta + 1, sizeof(*text));
+	rows = malloc((size_t)img->height * sizeof(*rows));
+	memset(&out, 0, sizeof(out));
+	out.fp = text && rows ? fopen(tmp, "wb") : NULL;
+	if (!out.fp) {
+		int e = errno;
+
+		free(bytes);
+		free(words);
+		free(text);
+		free(rows);
+		return text && rows ? error_set(err, ERR_IO, "cannot write '%s': %s", path, strerror(e))
+				    : error_set(err, ERR_NOMEM, "cannot write '%s': out of memory", path);
+	}
+	for (y = 0; y < img->height; y++)
+		rows[y] = (png_bytep)(bytes ? (void *)bytes : (void *)words) + (size_t)y * stride;
+	ok = png_encode(&out, img, bits, opt, text, rows);
+	if (fclose(out.fp) != 0 && ok) {
+		ok = 0;
+		snprintf(out.message, sizeof(out.message), "%s", strerror(errno));
+	}
+	free(bytes);
+	free(words);
+	free(text);
+	free(rows);
+	if (!ok)
+		return error_set(err, out.message[0] ? ERR_IO : ERR_NOMEM, "cannot write '%s': %s", path,
+				 out.message[0] ? out.message : "out of memory");
+	return 0;
 }

@@ -1,5 +1,6 @@
 /*
- * image_png.h - PNG files read with libpng directly, without OpenImageIO.
+ * image_png.h - PNG files read and written with libpng directly, without
+ * OpenImageIO (writes: io/image_native.h routes them here).
  *
  * A pre-commit of PNG maps spent more time loading OpenImageIO's module
  * and its 259 libraries (0.45 s) than checking the one map that changed
@@ -26,6 +27,15 @@ int image_png_read(const char *path, const struct image_read_options *opt, struc
 int image_png_read_8bit(const char *path, const struct image_read_options *opt,
 			struct image_u8 *img8, struct image *img, struct image_info *info,
 			struct error *err);
+
+/*
+ * Writes img as PNG into the file tmp (created or truncated; the caller
+ * renames or removes it), every message naming path: type U8 (dithered
+ * when opt->dither) or U16, 1 to 4 channels, as io/image_oiio.cpp writes
+ * it through OpenImageIO (the chunks: image_png.c).
+ */
+int image_png_write(const char *tmp, const char *path, const struct image *img, enum pixel_type type,
+		    const struct image_write_options *opt, struct error *err);
 
 /* "libpng 1.6.39" for --version: the library in use (png_get_libpng_ver). */
 const char *image_png_version(void);
