@@ -434,7 +434,7 @@ static int bake_ao_main(int argc, char **argv)
 	struct image_write_options wopt;
 	uint8_t *sel = NULL;
 	double diag, t_start, t_load, t_claim, t_write;
-	int rc, nmeta = 0, status = EXIT_OK;
+	int rc, nmeta = 0, status = EXIT_OK, module;
 
 	memset(&m, 0, sizeof(m));
 	memset(&res, 0, sizeof(res));
@@ -445,11 +445,14 @@ static int bake_ao_main(int argc, char **argv)
 	if (check_outputs(&a, &err))
 		return cli_fail(&err, EXIT_OUTPUT);
 	/*
-	 * OpenImageIO's module loads on another thread while the mesh loads,
+	 * .png, .exr and .tga are written in C (io/image_native.h): then
+	 * OpenImageIO's module is never loaded, and both cores trace.  A .tif
+	 * output needs it: it loads on another thread while the mesh loads,
 	 * rasterises and is traced (io/image_io.h); the write, the first image
 	 * call, waits for what is left of it (-v's "outputs").
 	 */
-	cli_warm_up(a.ao.threads, 1);	/* bake writes an image */
+	module = !image_write_native(a.out_path) || (a.bent_path && !image_write_native(a.bent_path));
+	cli_warm_up(a.ao.threads, CLI_WARM_RAYS | (module ? CLI_WARM_IMAGES : 0));
 	t_start = clock_age_seconds();	/* start-up: with the worker threads' start */
 	if (mesh_read(a.mesh_path, &m, &err))
 		return cli_fail(&err, EXIT_INPUT);
@@ -488,7 +491,7 @@ static int bake_ao_main(int argc, char **argv)
 		goto cleanup;
 	}
 	t_claim = clock_age_seconds();
-	if (image_io_load(&err)) {	/* what is left of the module's loading, timed apart from the write */
+	if (module && image_io_load(&err)) {	/* what is left of the module's loading, timed apart from the write */
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;
 	}

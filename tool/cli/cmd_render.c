@@ -865,7 +865,8 @@ int cmd_render(int argc, char **argv)
 	if (rc || r.a.help_shown)
 		return rc;
 	r.t_start = clock_wall_seconds();
-	cli_warm_up(r.a.threads, 1);	/* OpenImageIO loads while the colour config, rig and mesh are read */
+	/* the sheet's labels need OpenImageIO: it loads while the colour config, rig and mesh are read */
+	cli_warm_up(r.a.threads, CLI_WARM_RAYS | CLI_WARM_IMAGES);
 	if (claim_outputs(&r, &err)) {
 		status = cli_fail(&err, EXIT_OUTPUT);
 		goto cleanup;

@@ -9,7 +9,7 @@
 #include "io/image_io.h"
 #include "scene/rays.h"
 
-void cli_warm_up(int threads, int images)
+void cli_warm_up(int threads, int flags)
 {
 	int i = 0;
 
@@ -18,8 +18,8 @@ void cli_warm_up(int threads, int images)
 	build_id();
 	#pragma omp parallel num_threads(threads) reduction(+ : i)
 	i++;	/* a region with a body: GCC drops an empty one */
-	if (images) {
+	if (flags & CLI_WARM_RAYS)
 		ray_warm_up(threads);	/* before the preload takes the loader's lock (scene/rays.h) */
+	if (flags & CLI_WARM_IMAGES)
 		image_io_preload();
-	}
 }

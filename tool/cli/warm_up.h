@@ -9,14 +9,18 @@
 
 /*
  * For a command that will read or write an image.  THREADS is the
- * command's --threads (0 = all cores).  IMAGES: also start loading
- * OpenImageIO (a command that writes images, or reads other formats than
- * PNG, which io/image_png.c reads without it; a command that does not
- * know yet calls image_io_preload() itself once it does); with it,
- * Embree's workers (ray_warm_up).  The threads and the build id come
- * first because they take the dynamic loader's lock (thread-local
- * storage, dl_iterate_phdr), which the preload holds while it loads.
+ * command's --threads (0 = all cores).  FLAGS: CLI_WARM_RAYS starts
+ * Embree's workers (ray_warm_up), for a command that traces;
+ * CLI_WARM_IMAGES starts loading OpenImageIO (a command that writes .tif
+ * or draws text, or reads other formats than PNG: io/image_png.c reads
+ * PNG and io/image_native.h writes PNG, EXR and TGA without it; a
+ * command that does not know yet calls image_io_preload() itself once it
+ * does).  The threads and the build id come first because they take the
+ * dynamic loader's lock (thread-local storage, dl_iterate_phdr), which
+ * the preload holds while it loads.
  */
-void cli_warm_up(int threads, int images);
+#define CLI_WARM_RAYS 1
+#define CLI_WARM_IMAGES 2
+void cli_warm_up(int threads, int flags);
 
 #endif
