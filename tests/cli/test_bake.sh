@@ -179,6 +179,25 @@ check "the TGA carries the settings in its comment" sh -c "iinfo -v t8.tga | gre
 "$LIGHTABLE" $BAKE -o t16.tga --type uint16 -q 2>t16.err
 check "a 16-bit TGA is refused (exit 2)" test $? = 2
 
+# -- the writers in C (io/image_native.h) against OpenImageIO's ----------------
+# The same bake (same seed: bit-identical, above) written by lightable and
+# by oiiotool from the float map: half EXR and 16-bit PNG must be exact
+# (idiff with no tolerance: both round the same floats to nearest), the
+# dithered 8-bit PNG and TGA the same codes, and the EXR's channels and
+# compression those OpenImageIO writes.  test_image_write_native checks
+# every type and channel count; this is the command's own files.
+"$LIGHTABLE" $BAKE -o h.exr -q
+"$LIGHTABLE" $BAKE -o p16.png -q
+oiiotool t1.exr -d half -o h_oiio.exr
+oiiotool t1.exr -d uint16 -o p16_oiio.png
+check "half EXR: the pixels oiiotool writes from the float map (idiff)" sh -c "idiff -fail 0 -warn 0 -a h.exr h_oiio.exr >/dev/null"
+check "16-bit PNG: the pixels oiiotool writes from the float map (idiff)" sh -c "idiff -fail 0 -warn 0 -a p16.png p16_oiio.png >/dev/null"
+check "8-bit PNG and TGA: the same dithered codes (idiff)" sh -c "idiff -fail 0 -warn 0 -a p8.png t8.tga >/dev/null"
+check "the EXR: channel Y, zip, as OpenImageIO writes it" \
+	sh -c "iinfo -v h.exr | grep -q 'channel list: Y' && iinfo -v h.exr | grep -q 'compression: \"zip\"'"
+check "the 16-bit PNG: gAMA 1.0 for linear, and the settings as text" \
+	sh -c "iinfo -v p16.png | grep -q 'oiio:ColorSpace: \"linear\"' && iinfo -v p16.png | grep -q 'lightable:samples: \"64\"'"
+
 # -- every pair of materials that overlap ---------------------------------------
 # four 1 x 1 plates at heights 0, 2, 4, 6, materials m0..m3, each over the whole UV square: 6 pairs
 {
