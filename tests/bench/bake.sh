@@ -274,7 +274,7 @@ peer_table() {
 }
 # fixed_header, fixed_row KEY MESH PREFIX RES: the fixed-costs table
 fixed_header() {
-	echo "| mesh | size | triangles | whole command | start-up | mesh load | raster | outputs (module wait) | scene | trace | gutters | overlaps | write |"
+	echo "| mesh | size | triangles | whole command | start-up | mesh load | raster | outputs (module wait, .tif only) | scene | trace | gutters | overlaps | write |"
 	echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 }
 fixed_row() {
@@ -489,8 +489,9 @@ if [ -n "$PARTIAL" ]; then
 			echo "different shares of the CPU, and the CPU-time ratio is the fairer one."
 			echo
 			echo "Fixed costs, from \`-v\`'s timings line of a 1-sample bake (the fastest of 3), seconds:"
-			echo "*outputs*: after the trace, what is left to wait of OpenImageIO's module, which loads"
-			echo "on another thread from the command's start and only the write needs (cmd_bake.c)."
+			echo "*outputs*: after the trace, what is left to wait of OpenImageIO's module; the bench writes"
+			echo "\`.exr\`, which OpenEXRCore writes (io/image_exr.c), so the module is never loaded and this is 0"
+			echo "(only a \`.tif\` output loads it, on another thread from the command's start; cmd_bake.c)."
 			echo
 			fixed_header
 			for k in $PEERS_ONLY; do
