@@ -17,7 +17,10 @@
  *
  * Pixels go to the encoder straight from the caller's interleaved floats
  * (per-channel pointers with pixel and line strides); OpenEXRCore converts
- * float to half itself (round to nearest even, Inf and NaN kept).
+ * float to half itself (round to nearest even, Inf and NaN kept; the same
+ * halves as OpenImageIO's Imath, test_image_write_native).  Chunks are
+ * compressed in parallel and written in order (write_file): the same
+ * bytes for any thread count.
  * OpenEXRCore's messages go to our handler, never to stderr.
  */
 #include <stdio.h>
@@ -37,8 +40,10 @@ static void on_exr_error(exr_const_context_t ctxt, exr_result_t code, const char
 {
 	struct exr_sink *s = NULL;
 
-	if (exr_get_user_data(ctxt, (void **)&s) == EXR_ERR_SUCCESS && s)
-		snprintf(s->message, sizeof(s->message), "%s", msg ? msg : exr_get_default_error_message(code));
+	if (exr_get_user_data(ctxt, (void **)&s) != EXR_ERR_SUCCESS || !s)
+		return;
+	#pragma omp critical(lt_exr_message)	/* chunks are compressed in parallel (write_file) */
+	snprintf(s->message, sizeof(s->message), "%s", msg ? msg : exr_get_default_error_message(code));
 }
 
 static const char *default_channels(int n)
@@ -232,14 +237,68 @@ static int set_attributes(exr_context_t ctx, const struct image_write_options *o
 	return rc == EXR_ERR_SUCCESS ? 0 : -1;
 }
 
-/* Header, then every chunk of rows through one encode pipeline. */
+/*
+ * Packs and compresses one chunk in its own pipeline enc (initialised on
+ * first use, *started), without writing it: the caller writes the chunks
+ * in order.  The pipeline lists the file's channels (sorted by name): each
+ * is found in ch by its name.
+ */
+static exr_result_t encode_chunk(exr_const_context_t ctx, int part, const exr_chunk_info_t *cinfo,
+				 const struct exr_channel *ch, int nch, int width, exr_encode_pipeline_t *enc,
+				 int *started)
+{
+	exr_result_t rc = *started ? exr_encoding_update(ctx, part, cinfo, enc)
+				   : exr_encoding_initialize(ctx, part, cinfo, enc);
+	int k, j;
+
+	if (rc != EXR_ERR_SUCCESS)
+		return rc;
+	for (k = 0; k < enc->channel_count; k++) {
+		exr_coding_channel_info_t *c = &enc->channels[k];
+		const struct exr_channel *src = NULL;
+
+		for (j = 0; j < nch && !src; j++)
+			if (!strcmp(ch[j].name, c->channel_name))
+				src = &ch[j];
+		if (!src)
+			return EXR_ERR_INVALID_ARGUMENT;
+		c->user_bytes_per_element = 4;
+		c->user_data_type = EXR_PIXEL_FLOAT;
+		c->user_pixel_stride = 4 * src->img->channels;
+		c->user_line_stride = 4 * src->img->channels * width;
+		c->encode_from_ptr = (const uint8_t *)(src->img->data + (size_t)cinfo->start_y * (size_t)width *
+						       (size_t)src->img->channels + (size_t)src->c);
+	}
+	if (!*started) {
+		rc = exr_encoding_choose_default_routines(ctx, part, enc);
+		/* no ordering wait and no write inside the run: image_exr_write writes in order */
+		enc->yield_until_ready_fn = NULL;
+		enc->write_fn = NULL;
+		*started = 1;
+	}
+	return rc == EXR_ERR_SUCCESS ? exr_encoding_run(ctx, part, enc) : rc;
+}
+
+/*
+ * Chunks compressed at once, in parallel, then written in order: zlib is
+ * most of an EXR write (a 512^2 float map: 0.04 s on one core), and each
+ * chunk is compressed alone, so the file is the same for any thread count.
+ * 64 chunks of 16 rows bound the buffers to 1024 rows' worth.
+ */
+enum { EXR_BATCH = 64 };
+
+/* Header, then every chunk of rows. */
 static exr_result_t write_file(exr_context_t ctx, const struct exr_channel *ch, int nch, int width,
 			       int height, const struct image_write_options *o)
 {
-	exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
-	exr_result_t rc;
-	int part = 0, y, lines = 0, k, started = 0;
+	exr_encode_pipeline_t *enc = calloc(EXR_BATCH, sizeof(*enc));
+	exr_chunk_info_t cinfo[EXR_BATCH];
+	exr_result_t rc, rcs[EXR_BATCH];
+	int started[EXR_BATCH] = { 0 };
+	int part = 0, lines = 0, nchunks, b0, i, k;
 
+	if (!enc)
+		return EXR_ERR_OUT_OF_MEMORY;
 	rc = exr_add_part(ctx, NULL, EXR_STORAGE_SCANLINE, &part);
 	if (rc == EXR_ERR_SUCCESS)
 		rc = exr_initialize_required_attr_simple(ctx, part, width, height, EXR_COMPRESSION_ZIP);
@@ -251,45 +310,28 @@ static exr_result_t write_file(exr_context_t ctx, const struct exr_channel *ch, 
 		rc = exr_write_header(ctx);
 	if (rc == EXR_ERR_SUCCESS)
 		rc = exr_get_scanlines_per_chunk(ctx, part, &lines);
-	for (y = 0; rc == EXR_ERR_SUCCESS && y < height; y += lines) {
-		exr_chunk_info_t cinfo;
+	nchunks = rc == EXR_ERR_SUCCESS && lines > 0 ? (height + lines - 1) / lines : 0;
+	for (b0 = 0; rc == EXR_ERR_SUCCESS && b0 < nchunks; b0 += EXR_BATCH) {
+		int nb = nchunks - b0 < EXR_BATCH ? nchunks - b0 : EXR_BATCH;
 
-		rc = exr_write_scanline_chunk_info(ctx, part, y, &cinfo);
+		for (i = 0; i < nb && rc == EXR_ERR_SUCCESS; i++)
+			rc = exr_write_scanline_chunk_info(ctx, part, (b0 + i) * lines, &cinfo[i]);
 		if (rc != EXR_ERR_SUCCESS)
 			break;
-		rc = started ? exr_encoding_update(ctx, part, &cinfo, &enc)
-			     : exr_encoding_initialize(ctx, part, &cinfo, &enc);
-		if (rc != EXR_ERR_SUCCESS)
-			break;
-		/* the pipeline lists the file's channels (sorted by name): each found by its name */
-		for (k = 0; k < enc.channel_count; k++) {
-			exr_coding_channel_info_t *c = &enc.channels[k];
-			const struct exr_channel *src = NULL;
-			int j;
-
-			for (j = 0; j < nch && !src; j++)
-				if (!strcmp(ch[j].name, c->channel_name))
-					src = &ch[j];
-			if (!src) {
-				rc = EXR_ERR_INVALID_ARGUMENT;
-				break;
-			}
-			c->user_bytes_per_element = 4;
-			c->user_data_type = EXR_PIXEL_FLOAT;
-			c->user_pixel_stride = 4 * src->img->channels;
-			c->user_line_stride = 4 * src->img->channels * width;
-			c->encode_from_ptr = (const uint8_t *)(src->img->data +
-							       (size_t)cinfo.start_y * (size_t)width *
-							       (size_t)src->img->channels + (size_t)src->c);
+		#pragma omp parallel for schedule(dynamic) if (nb > 1)
+		for (i = 0; i < nb; i++)
+			rcs[i] = encode_chunk(ctx, part, &cinfo[i], ch, nch, width, &enc[i], &started[i]);
+		for (i = 0; i < nb && rc == EXR_ERR_SUCCESS; i++) {
+			rc = rcs[i];
+			if (rc == EXR_ERR_SUCCESS)
+				rc = exr_write_scanline_chunk(ctx, part, cinfo[i].start_y, enc[i].compressed_buffer,
+							      enc[i].compressed_bytes);
 		}
-		if (rc == EXR_ERR_SUCCESS && !started)
-			rc = exr_encoding_choose_default_routines(ctx, part, &enc);
-		started = 1;
-		if (rc == EXR_ERR_SUCCESS)
-			rc = exr_encoding_run(ctx, part, &enc);
 	}
-	if (started)
-		exr_encoding_destroy(ctx, &enc);
+	for (i = 0; i < EXR_BATCH; i++)
+		if (started[i])
+			exr_encoding_destroy(ctx, &enc[i]);
+	free(enc);
 	return rc;
 }
 
