@@ -363,9 +363,17 @@ int image_exr_write(const char *tmp, const char *path, const struct image_layer 
 	free(ch);
 	if (rc == EXR_ERR_SUCCESS)
 		rc = done;
-	if (rc != EXR_ERR_SUCCESS)
+	if (rc != EXR_ERR_SUCCESS) {
+		/* the library names the file it was writing, our temporary: the user knows path */
+		const char *at = *tmp ? strstr(sink.message, tmp) : NULL;
+
+		if (at)
+			return error_set(err, rc == EXR_ERR_OUT_OF_MEMORY ? ERR_NOMEM : ERR_IO,
+					 "cannot write '%s': %.*s%s%s", path, (int)(at - sink.message), sink.message,
+					 path, at + strlen(tmp));
 		return error_set(err, rc == EXR_ERR_OUT_OF_MEMORY ? ERR_NOMEM : ERR_IO, "cannot write '%s': %s",
 				 path, sink.message[0] ? sink.message : exr_get_default_error_message(rc));
+	}
 	return 0;
 }
 

@@ -1,8 +1,8 @@
 /*
  * image_format.h - which output format an extension names, and what it can
- * hold, in C: the one table io/image_oiio.cpp writes by, and what a command
- * checks before its work (bake ao, before the bake) without loading
- * OpenImageIO's module.
+ * hold, in C: the one table io/image_oiio.cpp and the writers in C
+ * (io/image_native.h) write by, and what a command checks before its work
+ * (bake ao, before the bake) without loading OpenImageIO's module.
  *
  *   .png  uint8, uint16 (default)      1 to 4 channels
  *   .tif  uint16 (default), float      any

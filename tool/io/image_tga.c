@@ -94,6 +94,9 @@ int image_tga_write(const char *tmp, const char *path, const struct image *img,
 	FILE *f;
 	int i;
 
+	if (img->width > 65535 || img->height > 65535)	/* the header's 16-bit sizes */
+		return error_set(err, ERR_INVALID, "cannot write '%s': TGA holds at most 65535 x 65535 pixels, not %dx%d",
+				 path, img->width, img->height);
 	bytes = image_native_u8(path, img, opt->dither, err);
 	if (!bytes)
 		return -1;
