@@ -39,6 +39,7 @@
 #include "core/fsutil.h"
 #include "io/image_io.h"
 #include "io/inputs.h"
+#include "scene/rays.h"
 
 enum report_format { FORMAT_TEXT, FORMAT_JSON, FORMAT_JUNIT };
 
@@ -919,8 +920,19 @@ int cmd_check(int argc, char **argv)
 		goto cleanup;
 	}
 	/* OpenImageIO loads while the cache is read, only when something will need it */
-	if (needs_openimageio(&c))
+	if (needs_openimageio(&c)) {
+		/*
+		 * A map with a mesh may need a quick bake: Embree's workers
+		 * start before the preload takes the loader's lock, or the
+		 * scene's first build waits for the whole load (scene/rays.h).
+		 */
+		for (i = 0; i < c.inputs.nfiles; i++)
+			if (c.inputs.files[i].mesh >= 0)
+				break;
+		if (i < c.inputs.nfiles)
+			ray_warm_up(threads);
 		image_io_preload();
+	}
 	snprintf(run.rules_source, sizeof(run.rules_source), "%s", c.rules.source);
 	for (i = 0; i < c.rules.nlayers && i < CHECK_RUN_LAYERS_MAX; i++)
 		run.rule_layers[run.nrule_layers++] = c.rules.layers[i].path;
