@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include "core/dither.h"
 #include "core/fsutil.h"
 #include "io/image_exr.h"
 #include "io/image_format.h"
@@ -26,18 +27,6 @@ int image_native_format(const char *path)
 	image_format_extension(path, ext, sizeof(ext));
 	return !strcmp(ext, "png") || !strcmp(ext, "exr") || !strcmp(ext, "tga");
 }
-
-/* 8x8 Bayer matrix (Bayer 1973): threshold (i + 0.5) / 64 - 0.5 of one 8-bit step, as image_oiio.cpp. */
-static const unsigned char bayer[8][8] = {
-	{  0, 32,  8, 40,  2, 34, 10, 42 },
-	{ 48, 16, 56, 24, 50, 18, 58, 26 },
-	{ 12, 44,  4, 36, 14, 46,  6, 38 },
-	{ 60, 28, 52, 20, 62, 30, 54, 22 },
-	{  3, 35, 11, 43,  1, 33,  9, 41 },
-	{ 51, 19, 59, 27, 49, 17, 57, 25 },
-	{ 15, 47,  7, 39, 13, 45,  5, 37 },
-	{ 63, 31, 55, 23, 61, 29, 53, 21 },
-};
 
 /*
  * image_oiio.cpp's to_u8 on one float: clamp, NaN to 0, times 255, half up;
@@ -67,7 +56,7 @@ unsigned char *image_native_u8(const char *path, const struct image *img, int di
 	for (y = 0; y < img->height; y++) {
 		for (x = 0; x < img->width; x++) {
 			size_t at = ((size_t)y * (size_t)img->width + (size_t)x) * (size_t)img->channels;
-			float d = ((float)bayer[y & 7][x & 7] + 0.5f) / 64.0f - 0.5f;
+			float d = dither_bayer8(x, y);
 
 			for (c = 0; c < img->channels; c++) {
 				float v = img->data[at + (size_t)c];

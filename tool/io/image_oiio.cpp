@@ -107,6 +107,7 @@
 #include "image_io.h"
 #include "image_io_plugin.h"
 #include "shim.hh"
+#include "../core/dither.h"
 #include "../core/fsutil.h"
 
 #define LT_STR2(x) #x
@@ -492,27 +493,14 @@ bool tiff_stores(const char *name)
 	return false;
 }
 
-/*
- * 8x8 Bayer matrix (Bayer 1973), thresholds (i + 0.5) / 64 - 0.5 in units of
- * one 8-bit step, added before OpenImageIO rounds to the nearest code.
- */
+/* core/dither.h's ordered dither, added before OpenImageIO rounds to the nearest code. */
 void ordered_dither_u8(float *data, int width, int height, int channels)
 {
-	static const unsigned char bayer[8][8] = {
-		{  0, 32,  8, 40,  2, 34, 10, 42 },
-		{ 48, 16, 56, 24, 50, 18, 58, 26 },
-		{ 12, 44,  4, 36, 14, 46,  6, 38 },
-		{ 60, 28, 52, 20, 62, 30, 54, 22 },
-		{  3, 35, 11, 43,  1, 33,  9, 41 },
-		{ 51, 19, 59, 27, 49, 17, 57, 25 },
-		{ 15, 47,  7, 39, 13, 45,  5, 37 },
-		{ 63, 31, 55, 23, 61, 29, 53, 21 },
-	};
 	int colour = channels == 2 || channels == 4 ? channels - 1 : channels;
 
 	for (int y = 0; y < height; y++) {
 		for (int x = 0; x < width; x++) {
-			float d = ((float)bayer[y & 7][x & 7] + 0.5f) / 64.0f - 0.5f;
+			float d = dither_bayer8(x, y);
 			float *p = data + ((size_t)y * (size_t)width + (size_t)x) * (size_t)channels;
 			for (int c = 0; c < colour; c++)
 				p[c] += d / 255.0f;
