@@ -4,7 +4,7 @@
  *
  * Invariant: every byte a native writer stores is the byte io/image_oiio.cpp
  * hands OpenImageIO (or OpenImageIO's conversion makes) for the same call:
- * the same dither (its ordered_dither_u8, added to the floats before
+ * the same dither (core/dither.h, added to the floats before
  * rounding), the same rounding (its to_u8), the same checks before any
  * file is made (io/image_format.c's table, then the writer).
  */
