@@ -384,15 +384,16 @@ static int named_png(const char *path)
 
 /*
  * Whether the run will load OpenImageIO: a map or --ao file not named
- * .png (io/image_png.c reads PNG without it), the HTML report (written
- * by OpenImageIO) or --cast (renders).  A wrong guess costs only time: a
- * .png that is no PNG still loads the module when it is read.
+ * .png (io/image_png.c reads PNG without it) or --cast (its renders draw
+ * text labels).  The HTML report's pictures are PNGs, written in C
+ * (io/image_native.h).  A wrong guess costs only time: a .png that is no
+ * PNG still loads the module when it is read.
  */
 static int needs_openimageio(const struct check_ctx *c)
 {
 	int i;
 
-	if (c->args->html_path || c->args->cast || (c->args->ao_path && !named_png(c->args->ao_path)))
+	if (c->args->cast || (c->args->ao_path && !named_png(c->args->ao_path)))
 		return 1;
 	for (i = 0; i < c->inputs.nfiles; i++)
 		if (!named_png(c->inputs.files[i].path))
