@@ -79,6 +79,10 @@ CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
 LDFLAGS  = -Wl,-O1 -Wl,--as-needed
 LDLIBS   = $(PKG_LIBS) $(EXR_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
 
+# what the tool links, for the start-up bench's relinked variants (tests/bench/startup.sh)
+print-ldlibs:
+	@echo $(LDLIBS)
+
 TOOL_C   := $(sort $(wildcard tool/*/*.c))
 TOOL_CXX := $(filter-out tool/io/image_oiio.cpp,$(sort $(wildcard tool/io/*.cpp)))
 MAIN_OBJ := $(BUILD)/obj/tool/cli/main.o
@@ -225,5 +229,5 @@ clean:
 	rm -rf build
 
 -include $(shell find build -name '*.d' 2>/dev/null)
-.PHONY: all deps deps-test deps-bench samples demo test test-bins bench install check-headers clean
+.PHONY: all deps deps-test deps-bench samples demo test test-bins bench install check-headers clean print-ldlibs
 .SECONDARY:

@@ -41,7 +41,9 @@ for o in $(find "$OBJ/obj/tool" -name '*.o' ! -path '*/cli/main.o' ! -name image
 	[ -f "$src.c" ] || [ -f "$src.cpp" ] || continue
 	objs="$objs $o"
 done
-libs="-Wl,--no-as-needed $(pkg-config --libs OpenImageIO) -Wl,--as-needed $(pkg-config --libs OpenColorIO inih libcjson kissfft-float zlib nettle libpng) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread"
+# the tool's own link line (the Makefile's LDLIBS), with OpenImageIO before it
+tool_libs=$(make -s -C "$BENCH_ROOT" print-ldlibs) || bench_die "cannot read the Makefile's LDLIBS"
+libs="-Wl,--no-as-needed $(pkg-config --libs OpenImageIO) -Wl,--as-needed $tool_libs"
 link() { # NAME FLAGS...: W/NAME, linked with OpenImageIO at start
 	_n=$1
 	shift
