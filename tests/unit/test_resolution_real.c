@@ -114,13 +114,18 @@ static int within(double measured, double truth)
 }
 
 /*
- * Every filter x factor on one crop; both axes within 10% of 1 / factor
- * in all but 'allowed' of the 30.
+ * Every filter x factor on one crop, enlarged in both axes (v_only 0:
+ * both readings within 10% of 1 / factor) or along v only (u within 10%
+ * of what the crop itself reads); misses printed, at most 'allowed' of
+ * the 30.
  */
-static void enlargements_of(const char *label, const struct image *crop, int is_normal, int allowed)
+static void misses_of(const char *label, const struct image *crop, int is_normal, int v_only, int allowed)
 {
+	struct sharpness_result r0;
 	int f, k, bad = 0;
 
+	if (v_only && measure_stored(crop, is_normal, &r0))
+		return;
 	for (f = 0; f < 6; f++)
 		for (k = 0; k < 5; k++) {
 			int m = (int)lround(CROP / factors[k]);
@@ -128,22 +133,36 @@ static void enlargements_of(const char *label, const struct image *crop, int is_
 			struct sharpness_result r;
 			struct error err = ERROR_INIT;
 			double truth = (double)m / CROP;
+			int ok;
 
-			CHECK_OK(image_resize(crop, m, m, "lanczos3", &small, &err), &err);
+			CHECK_OK(image_resize(crop, v_only ? CROP : m, m, "lanczos3", &small, &err), &err);
 			CHECK_OK(image_resize(&small, CROP, CROP, filters[f], &up, &err), &err);
 			to_8bit(&up);
-			if (!measure_stored(&up, is_normal, &r) &&
-			    !(within(r.effective_resolution_uv[0], truth) &&
-			      within(r.effective_resolution_uv[1], truth))) {
-				fprintf(stderr, "%s %s x%.2f: u %.3f v %.3f, truth %.3f\n", label, filters[f],
-					factors[k], r.effective_resolution_uv[0], r.effective_resolution_uv[1], truth);
+			if (measure_stored(&up, is_normal, &r)) {
+				image_release(&small);
+				image_release(&up);
+				continue;
+			}
+			ok = v_only ? within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0])
+				    : within(r.effective_resolution_uv[0], truth) &&
+				      within(r.effective_resolution_uv[1], truth);
+			if (!ok) {
+				fprintf(stderr, "%s %s x%.2f%s: u %.3f v %.3f, truth %.3f%s\n", label, filters[f],
+					factors[k], v_only ? " in v" : "", r.effective_resolution_uv[0],
+					r.effective_resolution_uv[1], v_only ? r0.effective_resolution_uv[0] : truth,
+					v_only ? " (u: the crop's)" : "");
 				bad++;
 			}
 			image_release(&small);
 			image_release(&up);
 		}
-	printf("  %s: %d of 30 filter x factor outside 10%%\n", label, bad);
+	printf("  %s%s: %d of 30 filter x factor outside 10%%\n", label, v_only ? ", v only (u)" : "", bad);
 	CHECK(bad <= allowed);
+}
+
+static void enlargements_of(const char *label, const struct image *crop, int is_normal, int allowed)
+{
+	misses_of(label, crop, is_normal, 0, allowed);
 }
 
 static void enlargement_lee_colour(void)
@@ -205,39 +224,9 @@ static void enlargement_water_bottle(void)
 	image_release(&crop);
 }
 
-/*
- * Every filter x factor enlarged along v only: u must read what the
- * crop reads (the issue's 10%) in all but 'allowed' of the 30; returns
- * nothing, counts printed.
- */
 static void v_only_of(const char *label, const struct image *crop, int allowed)
 {
-	struct sharpness_result r0;
-	int f, k, bad = 0;
-
-	if (measure_stored(crop, 0, &r0))
-		return;
-	for (f = 0; f < 6; f++)
-		for (k = 0; k < 5; k++) {
-			int m = (int)lround(CROP / factors[k]);
-			struct image small = { 0 }, up = { 0 };
-			struct sharpness_result r;
-			struct error err = ERROR_INIT;
-
-			CHECK_OK(image_resize(crop, CROP, m, "lanczos3", &small, &err), &err);
-			CHECK_OK(image_resize(&small, CROP, CROP, filters[f], &up, &err), &err);
-			to_8bit(&up);
-			if (!measure_stored(&up, 0, &r) &&
-			    !within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0])) {
-				fprintf(stderr, "%s %s x%.2f in v: u %.3f, the crop %.3f\n", label, filters[f],
-					factors[k], r.effective_resolution_uv[0], r0.effective_resolution_uv[0]);
-				bad++;
-			}
-			image_release(&small);
-			image_release(&up);
-		}
-	printf("  %s, v only: %d of 30 u readings outside 10%% of the crop's\n", label, bad);
-	CHECK(bad <= allowed);
+	misses_of(label, crop, 0, 1, allowed);
 }
 
 /*
