@@ -294,6 +294,25 @@ static void test_failures_match_oiio(void)
 	same_failure(image_write_layers(path, two, 2, NULL, &ea), image_write_layers_oiio(path, two, 2, NULL, &eb),
 		     &ea, &eb);
 
+	/*
+	 * A TGA header holds 16-bit sizes: 65536 wide is refused before any
+	 * file is made (the C writer's own check; OpenImageIO's is not
+	 * compared: the native path never reaches it).
+	 */
+	{
+		struct image wide = { 0, 0, 0, NULL };
+		char tga[600];
+
+		make_image(&wide, 65536, 1, 1, 9);
+		snprintf(tga, sizeof(tga), "%s/wide.tga", scratch);
+		FRESH(ea, eb);
+		CHECK(image_write(tga, &wide, &o, &ea) == -1);
+		CHECK(ea.code == ERR_INVALID && strstr(ea.msg, "at most 65535 x 65535 pixels, not 65536x1") != NULL);
+		CHECK(strstr(ea.msg, "'") && strstr(ea.msg, "wide.tga'") != NULL);
+		CHECK(access(tga, F_OK) != 0);
+		image_release(&wide);
+	}
+
 	/* the target as it was, and nothing else in the folder */
 	CHECK(stat(path, &after) == 0 && after.st_size == before.st_size && after.st_mtime == before.st_mtime);
 	CHECK(count_files() == 1);
