@@ -54,6 +54,7 @@
 
 #include <sys/stat.h>
 
+#include "../core/number.h"
 #include "mesh_build.h"
 #include "mesh_openmesh.h"
 #include "shim.hh"
@@ -275,60 +276,14 @@ bool token_is(const char *tok, size_t len, const char *word)
 	return len == strlen(word) && !memcmp(tok, word, len);
 }
 
-enum number_status { NUMBER_OK, NUMBER_MISSING, NUMBER_MALFORMED, NUMBER_NONFINITE };
-
-/*
- * A decimal float token, [+-](digits[.digits]|.digits)([eE][+-]digits), as
- * both strtof and std::istream read it the same way; "nan", "inf" and values
- * beyond float range are non-finite (OpenMesh would drop the line).  The
- * value itself comes from OpenMesh, so only its magnitude matters here: a
- * number with fewer than 39 digits before the point, its exponent counted,
- * is below FLT_MAX (3.40282e38) and needs no conversion; only larger ones
- * are converted to see whether they round to infinity.
- */
+/* A number token's status (core/number.h, the grammar io/obj.c reads by); OpenMesh reads the value. */
 number_status check_float(const char *tok, size_t len)
 {
-	char buf[64];
-	size_t i = 0, digits = 0;
-	long int_digits = 0, exponent = 0;
-	int negative_exponent = 0;
+	float ignored;
 
-	if (!len)
-		return NUMBER_MISSING;
-	if (len >= sizeof(buf))
-		return NUMBER_MALFORMED;
-	memcpy(buf, tok, len);
-	buf[len] = '\0';
-	if (buf[i] == '+' || buf[i] == '-')
-		i++;
-	if (!strncasecmp(buf + i, "nan", 3) || !strncasecmp(buf + i, "inf", 3))
-		return NUMBER_NONFINITE;
-	for (; buf[i] >= '0' && buf[i] <= '9'; i++, digits++)
-		if (int_digits || buf[i] != '0')
-			int_digits++;	/* significant digits before the point */
-	if (buf[i] == '.')
-		for (i++; buf[i] >= '0' && buf[i] <= '9'; i++)
-			digits++;
-	if (!digits)
-		return NUMBER_MALFORMED;
-	if (buf[i] == 'e' || buf[i] == 'E') {
-		size_t exp_digits = 0;
-
-		i++;
-		if (buf[i] == '+' || buf[i] == '-')
-			negative_exponent = buf[i++] == '-';
-		for (; buf[i] >= '0' && buf[i] <= '9'; i++, exp_digits++)
-			if (exponent < 100000)
-				exponent = 10 * exponent + (buf[i] - '0');
-		if (!exp_digits)
-			return NUMBER_MALFORMED;
-	}
-	if (buf[i])
-		return NUMBER_MALFORMED;
-	if (negative_exponent || int_digits + exponent <= 38)
-		return NUMBER_OK;
-	return std::isfinite(strtof(buf, nullptr)) ? NUMBER_OK : NUMBER_NONFINITE;
+	return number_parse_float(tok, len, &ignored);
 }
+
 int line_error(const load_state &st, int lineno, const char *fmt, ...)
 	__attribute__((format(printf, 3, 4)));
 
