@@ -79,10 +79,6 @@ CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
 LDFLAGS  = -Wl,-O1 -Wl,--as-needed
 LDLIBS   = $(PKG_LIBS) $(EXR_LIBS) -lOpenMeshCore -lembree3 -lgomp -lm -lpthread
 
-# what the tool links, for the start-up bench's relinked variants (tests/bench/startup.sh)
-print-ldlibs:
-	@echo $(LDLIBS)
-
 TOOL_C   := $(sort $(wildcard tool/*/*.c))
 TOOL_CXX := $(filter-out tool/io/image_oiio.cpp,$(sort $(wildcard tool/io/*.cpp)))
 MAIN_OBJ := $(BUILD)/obj/tool/cli/main.o
@@ -108,6 +104,10 @@ QUIET_LD  = @echo '   ' LD  $@;
 endif
 
 all: $(BUILD)/lightable $(PLUGIN)
+
+# what the tool links, for the start-up bench's relinked variants (tests/bench/startup.sh)
+print-ldlibs:
+	@echo $(LDLIBS)
 
 $(BUILD)/lightable: $(MAIN_OBJ) $(LIB_OBJS)
 	$(QUIET_LD)$(CXX) $(LDFLAGS) -o $@ $^ $(LDSAN) $(LDSAN_OIIO) $(LDLIBS)
