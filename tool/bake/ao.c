@@ -85,6 +85,17 @@ struct texel_acc {
 	int done;
 };
 
+/*
+ * Rays [first, first + count) of the stream: one sample point's, for texel
+ * acc[owner], their weights to values[slot ...] in order.  A texel's rays
+ * are queued together, so a stream of RAY_STREAM holds a run or two, and
+ * nothing is kept per ray but the ray.
+ */
+struct ray_run {
+	int owner, first, count;
+	size_t slot;
+};
+
 /* One thread's scratch: a tile's points and texels, and the ray stream being filled. */
 struct tile_work {
 	struct sample_point *points;	/* TILE * TILE * ss^2 */
@@ -93,8 +104,8 @@ struct tile_work {
 	struct RTCRayHit hits[RAY_STREAM];
 	struct RTCRay rays[RAY_STREAM];
 	struct vec3 dirs[RAY_STREAM];
-	int owner[RAY_STREAM];		/* index into acc */
-	size_t slot[RAY_STREAM];	/* index into values */
+	struct ray_run runs[RAY_STREAM];	/* the stream's rays, run by run */
+	int nruns;
 	int n;
 	size_t traced;
 };
@@ -243,7 +254,7 @@ static float falloff_weight(enum ao_falloff f, float t, float max_t)
 /* Traces the rays waiting in w and adds each one's open weight to its texel. */
 static void flush_stream(const struct bake_ctx *c, struct tile_work *w)
 {
-	int i;
+	int i, r;
 
 	if (!w->n)
 		return;
@@ -251,19 +262,37 @@ static void flush_stream(const struct bake_ctx *c, struct tile_work *w)
 		ray_intersect_stream(c->rs, w->hits, (unsigned)w->n);
 	else
 		ray_occluded_stream(c->rs, w->rays, (unsigned)w->n);
-	for (i = 0; i < w->n; i++) {
-		struct texel_acc *a = &w->acc[w->owner[i]];
-		float open;
-		if (c->want_t)
-			open = w->hits[i].hit.geomID == RTC_INVALID_GEOMETRY_ID ? 1.0f
-				: 1.0f - falloff_weight(c->opt->falloff, w->hits[i].ray.tfar, c->max_t);
-		else
-			open = w->rays[i].tfar < 0.0f ? 0.0f : 1.0f;	/* occluded: tfar = -inf */
-		w->values[w->slot[i]] = open;
-		a->sum += open;
-		a->rays++;
-		a->bent = v3_add(a->bent, v3_scale(w->dirs[i], open));
+	/*
+	 * Each run is summed in registers and added to its texel once.  The
+	 * sums are of 0s and 1s (or of falloff weights, then rounded once
+	 * more per run): the same map for any --threads, since a tile's
+	 * streams do not depend on them.
+	 */
+	for (r = 0; r < w->nruns; r++) {
+		const struct ray_run *run = &w->runs[r];
+		struct texel_acc *a = &w->acc[run->owner];
+		float *values = w->values + run->slot;
+		double sum = 0.0;
+		struct vec3 bent = v3(0, 0, 0);
+
+		for (i = run->first; i < run->first + run->count; i++) {
+			float open;
+			if (c->want_t)
+				open = w->hits[i].hit.geomID == RTC_INVALID_GEOMETRY_ID ? 1.0f
+					: 1.0f - falloff_weight(c->opt->falloff, w->hits[i].ray.tfar, c->max_t);
+			else
+				open = w->rays[i].tfar < 0.0f ? 0.0f : 1.0f;	/* occluded: tfar = -inf */
+			*values++ = open;
+			sum += open;
+			if (c->bent)
+				bent = v3_add(bent, v3_scale(w->dirs[i], open));
+		}
+		a->sum += sum;
+		a->rays += run->count;
+		if (c->bent)
+			a->bent = v3_add(a->bent, bent);
 	}
+	w->nruns = 0;
 	w->traced += (size_t)w->n;
 	w->n = 0;
 }
@@ -271,31 +300,50 @@ static void flush_stream(const struct bake_ctx *c, struct tile_work *w)
 /*
  * Queues rays [lo, hi) of the set from sample point sp for texel 'owner',
  * their weights to values[slot + i]; traces whenever the stream is full.
+ * The point's frame is read once into locals and the stream filled in
+ * runs that fit it, so the loop that makes the rays calls nothing and
+ * keeps its values in registers.
  */
 static void queue_rays(const struct bake_ctx *c, struct tile_work *w, const struct sample_point *sp,
 		       int lo, int hi, int owner, size_t slot)
 {
 	const struct vec3 t = sp->tp.t, b = sp->tp.b, n = sp->tp.ns, ng = sp->tp.ng;
-	int i;
+	const struct vec3 above = sp->above, below = sp->below;
+	const uint32_t shift_x = sp->shift_x, shift_y = sp->shift_y;
+	const unsigned tri = sp->tp.tri;
+	const float max_t = c->max_t;
+	const int want_t = c->want_t, keep_dirs = c->bent != NULL;
+	const uint32_t *set_bits = c->set_bits;
+	int i = lo;
 
-	for (i = lo; i < hi; i++) {
-		const uint32_t *bits = c->set_bits + 2 * (size_t)i;
-		struct RTCRay *r = c->want_t ? &w->hits[w->n].ray : &w->rays[w->n];
-		float x, y, z;
-		struct vec3 d;
+	while (i < hi) {
+		int at = w->n, run = hi - i < RAY_STREAM - at ? hi - i : RAY_STREAM - at, k;
 
-		sample_cosine_hemisphere_fast(fixed_to_unit(bits[0] ^ sp->shift_x),
-					      fixed_to_unit(bits[1] ^ sp->shift_y), &x, &y, &z);
-		d = v3_add(v3_add(v3_scale(t, x), v3_scale(b, y)), v3_scale(n, z));
-		ray_set(r, v3_dot(d, ng) >= 0.0f ? sp->above : sp->below, d, c->max_t, sp->tp.tri);
-		if (c->want_t) {
-			w->hits[w->n].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-			w->hits[w->n].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+		for (k = 0; k < run; k++) {
+			const uint32_t *bits = set_bits + 2 * (size_t)(i + k);
+			struct RTCRay *r = want_t ? &w->hits[at + k].ray : &w->rays[at + k];
+			float x, y, z;
+			struct vec3 d;
+
+			sample_cosine_hemisphere_fast(fixed_to_unit(bits[0] ^ shift_x),
+						      fixed_to_unit(bits[1] ^ shift_y), &x, &y, &z);
+			d = v3_add(v3_add(v3_scale(t, x), v3_scale(b, y)), v3_scale(n, z));
+			ray_set(r, v3_dot(d, ng) >= 0.0f ? above : below, d, max_t, tri);
+			if (want_t) {
+				w->hits[at + k].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+				w->hits[at + k].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+			}
+			if (keep_dirs)	/* only the bent normals need a ray's direction again */
+				w->dirs[at + k] = d;
 		}
-		w->dirs[w->n] = d;
-		w->owner[w->n] = owner;
-		w->slot[w->n] = slot + (size_t)i;
-		if (++w->n == RAY_STREAM)
+		w->runs[w->nruns].owner = owner;
+		w->runs[w->nruns].first = at;
+		w->runs[w->nruns].count = run;
+		w->runs[w->nruns].slot = slot + (size_t)i;
+		w->nruns++;
+		w->n = at + run;
+		i += run;
+		if (w->n == RAY_STREAM)
 			flush_stream(c, w);
 	}
 }
@@ -455,7 +503,7 @@ static int trace_all_tiles(const struct bake_ctx *c, int threads, size_t *rays)
 			w->points = malloc((size_t)TILE * TILE * (size_t)ss2 * sizeof(*w->points));
 			w->acc = malloc((size_t)TILE * TILE * sizeof(*w->acc));
 			w->values = malloc(c->values_per_thread * sizeof(*w->values));
-			w->n = 0;
+			w->n = w->nruns = 0;
 			w->traced = 0;
 		}
 		failed = !w || !w->points || !w->acc || !w->values;
