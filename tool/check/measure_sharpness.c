@@ -480,26 +480,39 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	if (analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, err))
 		goto cleanup;
 	/*
-	 * The blur part of an axis across one found enlarged, when the DCT
-	 * allowed it no source at all: on the source's lines (blur_decimated).
+	 * The blur part of an axis across one found enlarged is read on the
+	 * source's lines (blur_decimated) when the DCT allowed it no source
+	 * at all, or when the enlargement is a replication (the lines picked
+	 * are the source's exactly: sergei's face.tga under a nearest 3x
+	 * along v read u 1.000 through across_enlarged for 0.64, 0.598 here).
 	 * With candidates that did not confirm, the axis may be enlarged too,
 	 * and the decimated map, short along the other axis, has too few
 	 * octaves to read that (the WaterBottle's Mitchell 4x read 0.33 for
-	 * 0.25 there): across_enlarged stays.
+	 * 0.25 there; skin.tga's Lanczos-3 3x v 0.298 for 0.332): the larger
+	 * of the two readings is kept.  Neither lifts an enlarged axis (its
+	 * octaves above the source's Nyquist are empty in both), while each
+	 * dims one that is not: across_enlarged the rows blended at every
+	 * phase (the WaterBottle at 512 under 3x and 4x v-only enlargements,
+	 * u 0.62 to 0.72 for 1, 1.000 decimated), the decimated map a
+	 * non-interpolating kernel's blend of its picked rows (the
+	 * WaterBottle's Blackman-Harris 2x at 256: 0.811 decimated, 0.996).
 	 */
 	for (a = 0; a < 2; a++) {
 		const struct resampling_axis *other = a ? &rs.u : &rs.v;
 		const struct resampling_axis *ax = a ? &rs.v : &rs.u;
+		double dec = 0.0, across;
 
 		if (!other->detected || ax->detected)
 			continue;
-		done = 0;
-		if (ax->ncand == 0 &&
-		    blur_decimated(planes, nplanes, mask, !a, other, what, &blur[a], &done, err))
+		if (blur_decimated(planes, nplanes, mask, !a, other, what, &dec, &done, err))
 			goto cleanup;
-		if (!done)
-			blur[a] = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
-						  other->resolution);
+		if (done && (ax->ncand == 0 || other->nearest)) {
+			blur[a] = dec;
+			continue;
+		}
+		across = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
+					 other->resolution);
+		blur[a] = done && dec > across ? dec : across;
 	}
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)
