@@ -45,8 +45,8 @@ static const char *const filters[] = {
 };
 static const double factors[] = { 1.25, 1.5, 2.0, 3.0, 4.0 };
 
-/* The stored RGB of a CROP x CROP square at (x0, y0) of a real map; 0 when missing. */
-static int crop_of(const char *rel, int x0, int y0, struct image *out)
+/* The stored RGB of a size x size square at (x0, y0) of a real map; 0 when missing. */
+static int crop_sized(const char *rel, int x0, int y0, int size, struct image *out)
 {
 	char path[4096];
 	struct image img = { 0 };
@@ -56,16 +56,22 @@ static int crop_of(const char *rel, int x0, int y0, struct image *out)
 	if (!test_data_path(rel, path, sizeof(path)))
 		return 0;
 	CHECK_OK(image_read(path, NULL, &img, NULL, &err), &err);
-	CHECK_OK(image_alloc(out, CROP, CROP, 3, &err), &err);
+	CHECK_OK(image_alloc(out, size, size, 3, &err), &err);
 	if (!img.data || !out->data)
 		return 0;
-	for (y = 0; y < CROP; y++)
-		for (x = 0; x < CROP; x++)
+	for (y = 0; y < size; y++)
+		for (x = 0; x < size; x++)
 			for (c = 0; c < 3; c++)
-				out->data[((size_t)y * CROP + x) * 3 + c] =
+				out->data[((size_t)y * size + x) * 3 + c] =
 					image_at(&img, x0 + x, y0 + y)[img.channels >= 3 ? c : 0];
 	image_release(&img);
 	return 1;
+}
+
+/* The same, CROP x CROP. */
+static int crop_of(const char *rel, int x0, int y0, struct image *out)
+{
+	return crop_sized(rel, x0, y0, CROP, out);
 }
 
 /* Rounds stored values to 8 bits, as the saved file would hold them. */
@@ -232,18 +238,21 @@ static void v_only_of(const char *label, const struct image *crop, int allowed)
 /*
  * The u of v-only enlargements of the real crops (the bench's centre
  * crops).  What still misses (measured, docs/measurements.md): on the
- * WaterBottle the Mitchell and Blackman-Harris ones (non-interpolating: the
- * rows picked are blurred along v, which dims the top u octave's high-v
- * part) and a few others 0.80 to 0.89; on sergei's soft face.tga the same
- * two filters and some 2x and 3x.  Before the source-lines rules: 11, 10
- * and 21 of 30 off.
+ * WaterBottle 4x of triangle, Mitchell, Lanczos-3 (its v found 2x) and
+ * Blackman-Harris and Mitchell 1.25x, 0.77 to 0.88; on sergei's soft
+ * face.tga Mitchell and Blackman-Harris (non-interpolating: the rows
+ * picked are blurred along v, which dims the top u octave's high-v part)
+ * and triangle / Catmull-Rom 2x and 3x (the same droop: their rows lie up
+ * to a quarter of a source texel off).  Before the source-lines rules: 11,
+ * 10 and 21 of 30 off; before the rows were read under candidates too
+ * (sharpness_of_planes): 0, 14 and 9.
  */
 static void v_only_u_of_real_maps(void)
 {
 	static const struct { const char *rel; int x0, y0, allowed; const char *label; } maps[] = {
 		{ "openarena-sergei/original/skin.tga", 128, 128, 0, "sergei skin.tga" },
-		{ "openarena-sergei/original/face.tga", 0, 0, 14, "sergei face.tga" },
-		{ "water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 896, 896, 9,
+		{ "openarena-sergei/original/face.tga", 0, 0, 13, "sergei face.tga" },
+		{ "water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 896, 896, 5,
 		  "WaterBottle base colour" },
 	};
 	int i, found = 0;
@@ -259,6 +268,55 @@ static void v_only_u_of_real_maps(void)
 	}
 	if (!found)
 		TEST_SKIP("no sergei or WaterBottle maps in %s", test_data_dir());
+}
+
+/*
+ * The u of v-only enlargements whose u the DCT gave candidates that did
+ * not confirm: the WaterBottle's 512 centre crop (flat paint and decals,
+ * whose edges make false u candidates) enlarged 3x and 4x along v with the
+ * five filters that blend.  Its blur part along u then reads the larger of
+ * the source's rows (blur_decimated) and across_enlarged
+ * (measure_sharpness.c); across_enlarged alone read 0.62 to 0.72 for 1.000
+ * in 7 of the 10 and Mitchell 4x 0.405 (measured).  That one still may
+ * miss: its v enlargement is found from a false source (0.311 for 0.250),
+ * so the rows picked are not the source's.
+ */
+static void v_only_u_across_candidates(void)
+{
+	static const char *const fs[] = { "triangle", "catmull-rom", "mitchell", "lanczos3",
+					  "blackman-harris" };
+	const int size = 512;
+	struct image crop = { 0 };
+	struct sharpness_result r0;
+	int f, k, bad = 0;
+
+	if (!crop_sized("water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 768, 768, size,
+			&crop))
+		TEST_SKIP("no WaterBottle base colour in %s", test_data_dir());
+	if (measure_stored(&crop, 0, &r0))
+		return;
+	for (f = 0; f < 5; f++)
+		for (k = 3; k < 5; k++) {
+			int m = (int)lround(size / factors[k]);
+			struct image small = { 0 }, up = { 0 };
+			struct sharpness_result r;
+			struct error err = ERROR_INIT;
+
+			CHECK_OK(image_resize(&crop, size, m, "lanczos3", &small, &err), &err);
+			CHECK_OK(image_resize(&small, size, size, fs[f], &up, &err), &err);
+			to_8bit(&up);
+			if (!measure_stored(&up, 0, &r) &&
+			    !within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0])) {
+				fprintf(stderr, "WaterBottle 512 %s x%.0f in v: u %.3f, the crop's %.3f\n", fs[f],
+					factors[k], r.effective_resolution_uv[0], r0.effective_resolution_uv[0]);
+				bad++;
+			}
+			image_release(&small);
+			image_release(&up);
+		}
+	printf("  WaterBottle 512, v only 3x and 4x: %d of 10 u outside 10%%\n", bad);
+	CHECK(bad <= 1);
+	image_release(&crop);
 }
 
 /* Linear luminance of a stored crop. */
@@ -645,6 +703,7 @@ int main(int argc, char **argv)
 			T(own_resampler_and_one_axis),
 			T(v_only_reads_u_as_the_source),
 			T(v_only_u_of_real_maps),
+			T(v_only_u_across_candidates),
 			T(blur_follows_the_convention),
 			T(originals_and_jpeg_q80),
 			T(decal_on_enlarged_base),
