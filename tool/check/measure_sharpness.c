@@ -487,9 +487,9 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	 * along v read u 1.000 through across_enlarged for 0.64, 0.598 here).
 	 * With candidates that did not confirm, the axis may be enlarged too,
 	 * and the decimated map, short along the other axis, has too few
-	 * octaves to read that (the WaterBottle's Mitchell 4x read 0.33 for
-	 * 0.25 there; skin.tga's Lanczos-3 3x v 0.298 for 0.332): the larger
-	 * of the two readings is kept.  Neither lifts an enlarged axis (its
+	 * octaves to read that (skin.tga's Lanczos-3 3x v read 0.298 there
+	 * for 0.332, across_enlarged 0.328): the larger of the two readings
+	 * is kept.  Neither lifts an enlarged axis (its
 	 * octaves above the source's Nyquist are empty in both), while each
 	 * dims one that is not: across_enlarged the rows blended at every
 	 * phase (the WaterBottle at 512 under 3x and 4x v-only enlargements,
@@ -500,19 +500,21 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	for (a = 0; a < 2; a++) {
 		const struct resampling_axis *other = a ? &rs.u : &rs.v;
 		const struct resampling_axis *ax = a ? &rs.v : &rs.u;
-		double dec = 0.0, across;
+		int only_dec;
+		double dec = 0.0;
 
 		if (!other->detected || ax->detected)
 			continue;
+		only_dec = ax->ncand == 0 || other->nearest;
+		blur[a] = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
+					  other->resolution);
+		/* a full across_enlarged cannot be raised: the second band pass is skipped */
+		if (!only_dec && blur[a] >= 1.0)
+			continue;
 		if (blur_decimated(planes, nplanes, mask, !a, other, what, &dec, &done, err))
 			goto cleanup;
-		if (done && (ax->ncand == 0 || other->nearest)) {
+		if (done && (only_dec || dec > blur[a]))
 			blur[a] = dec;
-			continue;
-		}
-		across = across_enlarged(a ? bands.energy_v : bands.energy_u, bands.nbands,
-					 other->resolution);
-		blur[a] = done && dec > across ? dec : across;
 	}
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)
