@@ -489,11 +489,11 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	 * and the decimated map, short along the other axis, has too few
 	 * octaves to read that (skin.tga's Lanczos-3 3x v read 0.298 there
 	 * for 0.332, across_enlarged 0.328): the larger of the two readings
-	 * is kept.  Neither lifts an enlarged axis (its
-	 * octaves above the source's Nyquist are empty in both), while each
-	 * dims one that is not: across_enlarged the rows blended at every
-	 * phase (the WaterBottle at 512 under 3x and 4x v-only enlargements,
-	 * u 0.62 to 0.72 for 1, 1.000 decimated), the decimated map a
+	 * is kept.  Neither lifts an enlarged axis (its octaves above the
+	 * source's Nyquist are empty in both), while each dims one that is
+	 * not: across_enlarged by the rows blended at every phase (the
+	 * WaterBottle at 512 under 3x and 4x v-only enlargements, u 0.62 to
+	 * 0.72 for 1, 1.000 decimated), the decimated map by a
 	 * non-interpolating kernel's blend of its picked rows (the
 	 * WaterBottle's Blackman-Harris 2x at 256: 0.811 decimated, 0.996).
 	 */
