@@ -487,6 +487,73 @@ static void v_only_reads_u_as_the_source(void)
 }
 
 /*
+ * A replication along v is read along u on its picked rows even when the
+ * DCT gave u candidates (measure_sharpness.c, sharpness_of_planes): those
+ * rows are the source's bit for bit, so u reads exactly what the source
+ * reads (its blur part; compared to 1e-9).  The fixtures: white noise
+ * blurred with sigma 1.5 (soft, 0.53 to 0.58) under a few flat decals with
+ * crisp edges (whose edges give u false DCT candidates that do not
+ * confirm), replicated 3x and 4x along v; the ones where those candidates
+ * sent u through across_enlarged before the rule, which read 0.611 for
+ * 0.576, 0.587 for 0.560, 0.556 for 0.544, 0.539 for 0.530 and 0.544 for
+ * 0.538 (measured).
+ */
+static float *decals_on_soft_noise(int n, int ndecal, double contrast, uint32_t seed)
+{
+	float *white = malloc((size_t)n * n * sizeof(float)), *out = malloc((size_t)n * n * sizeof(float));
+	int i, x, y;
+
+	for (i = 0; i < n * n; i++)
+		white[i] = noise_at((uint32_t)i + seed * 7777777u);
+	gaussian_blur(white, out, n, n, 1.5);
+	for (i = 0; i < ndecal; i++) {
+		uint32_t b = seed * 1000u + (uint32_t)i;
+		int x0 = (int)(noise_at(1000003u + b) * n * 0.8), y0 = (int)(noise_at(2000003u + b) * n * 0.8);
+		int w = 8 + (int)(noise_at(3000003u + b) * n * 0.2), h = 8 + (int)(noise_at(4000003u + b) * n * 0.2);
+		float v = (float)(0.5 + contrast * (noise_at(5000003u + b) - 0.5));
+
+		for (y = y0; y < y0 + h && y < n; y++)
+			for (x = x0; x < x0 + w && x < n; x++)
+				out[(size_t)y * n + x] = v;
+	}
+	free(white);
+	return out;
+}
+
+static void v_only_replication_reads_the_source(void)
+{
+	static const struct { int ndecal; double contrast; uint32_t seed; double factor; } cases[] = {
+		{ 12, 0.3, 2, 3.0 }, { 2, 1.0, 1, 3.0 }, { 6, 0.3, 1, 3.0 }, { 2, 0.3, 2, 3.0 }, { 2, 0.3, 1, 4.0 },
+	};
+	struct error err = ERROR_INIT;
+	int i;
+
+	for (i = 0; i < 5; i++) {
+		struct image src = { 0 }, small = { 0 }, up = { 0 };
+		struct sharpness_result r0, r;
+		int m = (int)lround(CROP / cases[i].factor);
+		float *p = decals_on_soft_noise(CROP, cases[i].ndecal, cases[i].contrast, cases[i].seed);
+
+		CHECK_OK(image_alloc(&src, CROP, CROP, 1, &err), &err);
+		memcpy(src.data, p, (size_t)CROP * CROP * sizeof(float));
+		CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
+		CHECK_OK(measure_sharpness(small.data, CROP, m, NULL, &r0, &err), &err);
+		CHECK_OK(image_resize(&small, CROP, CROP, "nearest", &up, &err), &err);
+		CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
+		printf("  %d decals, nearest x%.0f in v: u %.3f (source %.3f), v %.3f\n", cases[i].ndecal,
+		       cases[i].factor, r.effective_resolution_uv[0], r0.axis[0].blur_resolution,
+		       r.effective_resolution_uv[1]);
+		CHECK(r.axis[1].resampled && r.axis[1].nearest && r.axis[1].source == m);
+		CHECK(!r.axis[0].resampled);
+		CHECK(fabs(r.effective_resolution_uv[0] - r0.axis[0].blur_resolution) <= 1e-9);
+		image_release(&src);
+		image_release(&small);
+		image_release(&up);
+		free(p);
+	}
+}
+
+/*
  * Gaussian blurs: the convention is what the measure reads for the same
  * blur of white noise (flat spectrum), 1/f^2 noise (natural textures) and
  * 1/f^3 noise (step edges) at 512; a real map's spectrum lies among
@@ -702,6 +769,7 @@ int main(int argc, char **argv)
 			T(enlargement_water_bottle),
 			T(own_resampler_and_one_axis),
 			T(v_only_reads_u_as_the_source),
+			T(v_only_replication_reads_the_source),
 			T(v_only_u_of_real_maps),
 			T(v_only_u_across_candidates),
 			T(blur_follows_the_convention),
