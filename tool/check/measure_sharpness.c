@@ -9,7 +9,8 @@
  * part (below) does.  An axis across one found enlarged is judged on the
  * source's own lines (source_lines): its candidates in tiles of them
  * (confirm_across), its blur part on the map decimated to them
- * (blur_decimated), so the copies the enlargement made cannot vote.
+ * (blur_decimated; with candidates of its own, the larger of that and
+ * across_enlarged), so the copies the enlargement made cannot vote.
  */
 #include <math.h>
 #include <stddef.h>
