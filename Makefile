@@ -72,7 +72,12 @@ DEV_HEADERS = libopenimageio-dev:OpenImageIO/imageio.h libopencolorio-dev:OpenCo
 
 CPPFLAGS = -Itool -DLIGHTABLE_VERSION='"$(VERSION)"' -DLIGHTABLE_INIH_VERSION='"$(INIH_VERSION)"' \
            -DLIGHTABLE_OIIO_VERSION='"$(OIIO_VERSION)"' -D_POSIX_C_SOURCE=200809L
-CFLAGS   = -std=c11 $(OPT) -fopenmp $(CWARN) $(PKG_CFLAGS)
+# -fno-math-errno -fno-trapping-math: the tool reads neither errno after
+# libm calls nor FP exception flags, and GCC then compiles sqrtf inline and
+# if-converts selects, so loops like the bake's ray directions vectorise.
+# Values do not change: no reassociation, no contraction (no FMA at -O2
+# on x86-64), signed zeros and NaN kept.
+CFLAGS   = -std=c11 $(OPT) -fopenmp -fno-math-errno -fno-trapping-math $(CWARN) $(PKG_CFLAGS)
 CXXFLAGS = -std=c++17 $(OPT) $(CXXWARN) $(PKG_CFLAGS)
 # -O1: the linker's optimised hash tables; --as-needed: no DT_NEEDED for a
 # library nothing calls (docs/benchmarks.md, "Start-up")

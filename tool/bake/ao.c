@@ -104,6 +104,8 @@ struct tile_work {
 	struct RTCRayHit hits[RAY_STREAM];
 	struct RTCRay rays[RAY_STREAM];
 	struct vec3 dirs[RAY_STREAM];
+	float dir_x[RAY_STREAM], dir_y[RAY_STREAM], dir_z[RAY_STREAM];	/* a run's, in lanes */
+	int up[RAY_STREAM];		/* its rays leave above the surface (along ng) */
 	struct ray_run runs[RAY_STREAM];	/* the stream's rays, run by run */
 	int nruns;
 	int n;
@@ -318,17 +320,27 @@ static void queue_rays(const struct bake_ctx *c, struct tile_work *w, const stru
 
 	while (i < hi) {
 		int at = w->n, run = hi - i < RAY_STREAM - at ? hi - i : RAY_STREAM - at, k;
+		const uint32_t *bits = set_bits + 2 * (size_t)i;
+		float *dx = w->dir_x, *dy = w->dir_y, *dz = w->dir_z;
+		int *up = w->up;
 
+		/* the directions, branch-free and in lanes; then the rays, one by one */
+		#pragma omp simd
 		for (k = 0; k < run; k++) {
-			const uint32_t *bits = set_bits + 2 * (size_t)(i + k);
-			struct RTCRay *r = want_t ? &w->hits[at + k].ray : &w->rays[at + k];
 			float x, y, z;
-			struct vec3 d;
 
-			sample_cosine_hemisphere_fast(fixed_to_unit(bits[0] ^ shift_x),
-						      fixed_to_unit(bits[1] ^ shift_y), &x, &y, &z);
-			d = v3_add(v3_add(v3_scale(t, x), v3_scale(b, y)), v3_scale(n, z));
-			ray_set(r, v3_dot(d, ng) >= 0.0f ? above : below, d, max_t, tri);
+			sample_cosine_hemisphere_fast(fixed_to_unit(bits[2 * k] ^ shift_x),
+						      fixed_to_unit(bits[2 * k + 1] ^ shift_y), &x, &y, &z);
+			dx[k] = t.x * x + b.x * y + n.x * z;
+			dy[k] = t.y * x + b.y * y + n.y * z;
+			dz[k] = t.z * x + b.z * y + n.z * z;
+			up[k] = dx[k] * ng.x + dy[k] * ng.y + dz[k] * ng.z >= 0.0f;
+		}
+		for (k = 0; k < run; k++) {
+			struct RTCRay *r = want_t ? &w->hits[at + k].ray : &w->rays[at + k];
+			struct vec3 d = v3(dx[k], dy[k], dz[k]);
+
+			ray_set(r, up[k] ? above : below, d, max_t, tri);
 			if (want_t) {
 				w->hits[at + k].hit.geomID = RTC_INVALID_GEOMETRY_ID;
 				w->hits[at + k].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;

@@ -58,31 +58,28 @@ void sample_cosine_hemisphere(float u0, float u1, float *x, float *y, float *z);
 /*
  * The same map without libm: the concentric map's angle always lies in
  * [-pi/4, pi/4] about an axis, where short polynomials give sin and cos to
- * within 2e-7 (Taylor to degree 9 / 8).  This is the hot path of the bake.
+ * within 2e-7 (Taylor to degree 9 / 8).  This is the hot path of the bake,
+ * so it has no branch: selects only, and the centre (a = b = 0, the
+ * ratio 0 / 0) divides by 1 instead, giving r = 0, the pole (0, 0, 1).
+ * A loop of it vectorises ('#pragma omp simd', bake/ao.c); its values are
+ * those of the scalar code, operation for operation.
  */
 static inline void sample_cosine_hemisphere_fast(float u0, float u1, float *x, float *y, float *z)
 {
 	const float quarter_pi = 0.78539816339744830962f;
 	float a = 2.0f * u0 - 1.0f, b = 2.0f * u1 - 1.0f;
-	float r, t, t2, s, c, d2;
-	int swap;
+	int swap = !(a * a > b * b);
+	float r = swap ? b : a, num = swap ? a : b, den = r != 0.0f ? r : 1.0f;
+	float t = quarter_pi * (num / den);	/* in [-pi/4, pi/4] */
+	float t2 = t * t, s, c, d2;
 
-	if (a == 0.0f && b == 0.0f) {
-		*x = *y = 0.0f;
-		*z = 1.0f;
-		return;
-	}
-	swap = !(a * a > b * b);
-	r = swap ? b : a;
-	t = quarter_pi * (swap ? a / b : b / a);	/* in [-pi/4, pi/4] */
-	t2 = t * t;
 	s = t * (1.0f - t2 * (1.0f / 6.0f - t2 * (1.0f / 120.0f - t2 * (1.0f / 5040.0f - t2 * (1.0f / 362880.0f)))));
 	c = 1.0f - t2 * (0.5f - t2 * (1.0f / 24.0f - t2 * (1.0f / 720.0f - t2 * (1.0f / 40320.0f))));
 	/* angle = t about +x, or pi/2 - t about +y */
 	*x = r * (swap ? s : c);
 	*y = r * (swap ? c : s);
 	d2 = 1.0f - (*x * *x + *y * *y);
-	*z = d2 > 0.0f ? sqrtf(d2) : 0.0f;
+	*z = sqrtf(d2 > 0.0f ? d2 : 0.0f);
 }
 
 #endif
