@@ -33,6 +33,24 @@
  * docs/measurements.md).
  */
 #define TILE_MIN_COHERENCE 0.5
+/*
+ * A tile whose lines are alike (a straight edge or band across it on flat
+ * paint: every line holds the same step) is coherent at every frequency,
+ * the candidate's included, and cannot tell an enlargement; the control
+ * tells it: the lines' Yc^2 at fc = f0 + TILE_CONTROL_BINS bins, a
+ * frequency no mirror pair ties, keeps one phase too.  Such a tile still
+ * confirms when it shows an interpolation's stopband: energy at fc well
+ * under what a step's 1/f^2 power spectrum (Bracewell, "The Fourier
+ * transform and its applications", the step's 1/(i 2 pi f)) carries over
+ * from f0 - TILE_CONTROL_BINS bins, |Y(fc)|^2 fc^2 < TILE_EDGE_RATIO
+ * |Y(f0 - 4)|^2 (f0 - 4)^2 (1 for a step).  Measured on the bench's 256
+ * crops (docs/measurements.md): without the stopband exception the
+ * WaterBottle's true v mirrors (its horizontal bands) were lost, 17 to 25
+ * readings off; with it at 0.5, 19; at 0.8, 17, as before.
+ */
+#define TILE_CONTROL_BINS 4
+#define TILE_EDGE_RATIO 0.8
+#define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
 #define TILE_REPEAT_SHARE 0.8	/* of the map's share of repeats a replicated tile shows */
 #define PI 3.14159265358979323846
@@ -490,16 +508,20 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 
 /* -- tiles ------------------------------------------------------------- */
 
-/* Hann-windowed exp(-i 2 pi (f0 + d / tile) (i - centre)), d = -1, 0, 1: 6 * tile floats. */
+/*
+ * Hann-windowed exp(-i 2 pi (f0 + d / tile) (i - centre)), d = -1, 0, 1,
+ * TILE_CONTROL_BINS and -TILE_CONTROL_BINS: 2 * TILE_KERNELS * tile floats.
+ */
 static void tile_kernels(double f0, int tile, float *k)
 {
+	static const int bins[TILE_KERNELS] = { -1, 0, 1, TILE_CONTROL_BINS, -TILE_CONTROL_BINS };
 	int d, i;
 
-	for (d = -1; d <= 1; d++)
+	for (d = 0; d < TILE_KERNELS; d++)
 		for (i = 0; i < tile; i++) {
 			double t = i - 0.5 * (tile - 1), win = 0.5 - 0.5 * cos(2.0 * PI * (i + 0.5) / tile);
-			double a = -2.0 * PI * (f0 + (double)d / tile) * t;
-			float *o = k + 2 * ((size_t)(d + 1) * (size_t)tile + (size_t)i);
+			double a = -2.0 * PI * (f0 + (double)bins[d] / tile) * t;
+			float *o = k + 2 * ((size_t)d * (size_t)tile + (size_t)i);
 
 			o[0] = (float)(win * cos(a));
 			o[1] = (float)(win * sin(a));
@@ -509,14 +531,14 @@ static void tile_kernels(double f0, int tile, float *k)
 /*
  * One tile line of 'tile' values through the kernels: adds Y(f0)^2 + 2
  * Y(f0 + 1) Y(f0 - 1) (bins) to acc[0..1] (re, im) and its magnitude to
- * acc[2].
+ * acc[2]; the control's to acc[3..6].
  */
 static void tile_line(const float *v, const float *k, int tile, double *acc)
 {
-	double re[3] = { 0, 0, 0 }, im[3] = { 0, 0, 0 };
+	double re[TILE_KERNELS] = { 0 }, im[TILE_KERNELS] = { 0 };
 	int d, i;
 
-	for (d = 0; d < 3; d++)
+	for (d = 0; d < TILE_KERNELS; d++)
 		for (i = 0; i < tile; i++) {
 			re[d] += (double)(k[2 * (d * tile + i)] * v[i]);
 			im[d] += (double)(k[2 * (d * tile + i) + 1] * v[i]);
@@ -526,6 +548,11 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
 	acc[1] += 2.0 * re[1] * im[1] + 2.0 * (re[0] * im[2] + im[0] * re[2]);
 	acc[2] += re[1] * re[1] + im[1] * im[1] + 2.0 * sqrt((re[0] * re[0] + im[0] * im[0]) *
 							     (re[2] * re[2] + im[2] * im[2]));
+	/* the control: Yc^2, |Yc|^2 (acc[3..5]), and |Y(f0 - TILE_CONTROL_BINS)|^2 */
+	acc[3] += re[3] * re[3] - im[3] * im[3];
+	acc[4] += 2.0 * re[3] * im[3];
+	acc[5] += re[3] * re[3] + im[3] * im[3];
+	acc[6] += re[4] * re[4] + im[4] * im[4];
 }
 
 /*
@@ -539,17 +566,17 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 {
 	int w = plane0->w, h = plane0->h, t, i;
 	size_t nt = (size_t)nx * (size_t)ny;
-	float *k = malloc(6 * (size_t)tile * (size_t)nf * sizeof(float));
+	float *k = malloc(2 * TILE_KERNELS * (size_t)tile * (size_t)nf * sizeof(float));
 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
 	for (i = 0; i < nf; i++)
-		tile_kernels(f0[i], tile, k + 6 * (size_t)tile * (size_t)i);
+		tile_kernels(f0[i], tile, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)i);
 	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
 		int tw = a ? span : tile, th = a ? tile : span;
 		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
-		double acc[RESAMPLING_MAX_CANDIDATES][3], same = 0.0, pairs = 0.0;
+		double acc[RESAMPLING_MAX_CANDIDATES][7], same = 0.0, pairs = 0.0;
 		float line[256];
 
 		/*
@@ -590,7 +617,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 				}
 			} else {
 				for (c = 0; c < nf; c++)
-					tile_line(line, k + 6 * (size_t)tile * (size_t)c, tile, acc[c]);
+					tile_line(line, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)c, tile, acc[c]);
 			}
 		}
 		if (lines < TILE_MIN_LINES)
@@ -601,10 +628,17 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 			out[t] = same >= TILE_REPEAT_SHARE * expect * pairs &&
 				 same <= (1.0 - 0.5 * axis->resolution) * pairs;
 		} else {
-			for (c = 0; c < nf; c++)
-				out[(size_t)c * nt + (size_t)t] =
-					acc[c][2] > 0.0 && sqrt(acc[c][0] * acc[c][0] + acc[c][1] * acc[c][1]) >=
-							 TILE_MIN_COHERENCE * acc[c][2];
+			for (c = 0; c < nf; c++) {
+				const double *q = acc[c];
+				double fp = f0[c] + (double)TILE_CONTROL_BINS / tile;
+				double fm = f0[c] - (double)TILE_CONTROL_BINS / tile;
+				int yes = q[2] > 0.0 && hypot(q[0], q[1]) >= TILE_MIN_COHERENCE * q[2];
+
+				if (yes && q[5] > 0.0 && hypot(q[3], q[4]) >= TILE_MIN_COHERENCE * q[5] &&
+				    q[5] * fp * fp >= TILE_EDGE_RATIO * q[6] * fm * fm)
+					yes = -1;	/* lines alike, no stopband: an edge says nothing */
+				out[(size_t)c * nt + (size_t)t] = (signed char)yes;
+			}
 		}
 	}
 	free(k);
