@@ -8,8 +8,15 @@
  * the truth: 1 / factor along an enlarged axis, what the original reads
  * along one that is not); per map the readings off, u and v apart (of
  * 120), and in all the cells (u / v pairs, of 60 per map) with either off.
+ * A map smaller than CROP is read whole (crop = min(CROP, its size)).
  *
- *   resolution CROP MAP[:normal] ...      (tests/bench/resolution.sh runs it)
+ * 'sweep' reads originals only: crops of 256, 512 and 1024 of every map
+ * given, at a 3 x 3 grid of offsets (0, the middle and the far end along
+ * each axis, where the crop fits), each of which should read at least
+ * SWEEP_MIN on both axes; it prints the count that do not, and which.
+ *
+ *   resolution CROP MAP[:normal] ...      (tests/bench/resolution.sh runs both)
+ *   resolution sweep MAP[:normal] ...
  */
 #include <math.h>
 #include <stdio.h>
@@ -28,6 +35,9 @@ static const double factors[] = { 1.25, 1.5, 2.0, 3.0, 4.0 };
 static struct color_config *cfg;
 static int crop, misses, cells, readings_off;
 static double original_uv[2];	/* what the current map's crop reads */
+static int crop_max;		/* the CROP asked; crop is min(crop_max, the map's size) */
+
+#define SWEEP_MIN 0.9		/* an original's crop reads this much on both axes (docs/measurements.md) */
 
 static void to_8bit(struct image *img)
 {
@@ -132,7 +142,16 @@ static void one_map(const char *arg)
 	static const double sigmas[] = { 0.5, 1.0, 2.0, 4.0 };
 
 	snprintf(path, sizeof(path), "%.*s", is_normal ? (int)(colon - arg) : (int)strlen(arg), arg);
-	if (image_read(path, NULL, &img, NULL, &err) || image_alloc(&c, crop, crop, 3, &err)) {
+	if (image_read(path, NULL, &img, NULL, &err)) {
+		fprintf(stderr, "%s\n", err.msg);
+		exit(1);
+	}
+	crop = crop_max;
+	if (crop > img.width)
+		crop = img.width;
+	if (crop > img.height)
+		crop = img.height;
+	if (image_alloc(&c, crop, crop, 3, &err)) {
 		fprintf(stderr, "%s\n", err.msg);
 		exit(1);
 	}
@@ -203,25 +222,102 @@ static void one_map(const char *arg)
 	image_release(&c);
 }
 
+/*
+ * The originals sweep of one map: crops of 256, 512, 1024 (those that
+ * fit) at offsets 0, (W - crop) / 2 and W - crop along each axis (one
+ * offset when the crop is the whole axis); *total and *low count crops and
+ * those reading under SWEEP_MIN on an axis, each printed.
+ */
+static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
+{
+	static const int crops[] = { 256, 512, 1024 };
+	char path[4096];
+	const char *colon = strrchr(arg, ':'), *name;
+	int is_normal = colon && !strcmp(colon, ":normal"), k, ix, iy, x, y, ch, n = 0, bad = 0, enl = 0;
+	struct image img = { 0 };
+	struct error err = ERROR_INIT;
+
+	snprintf(path, sizeof(path), "%.*s", is_normal ? (int)(colon - arg) : (int)strlen(arg), arg);
+	name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+	if (image_read(path, NULL, &img, NULL, &err)) {
+		fprintf(stderr, "%s\n", err.msg);
+		exit(1);
+	}
+	for (k = 0; k < 3; k++) {
+		int cs = crops[k], nxo = img.width > cs ? 3 : 1, nyo = img.height > cs ? 3 : 1;
+
+		if (cs > img.width || cs > img.height)
+			continue;
+		for (iy = 0; iy < nyo; iy++)
+			for (ix = 0; ix < nxo; ix++) {
+				int x0 = (img.width - cs) * ix / 2, y0 = (img.height - cs) * iy / 2;
+				struct image c = { 0 };
+				struct sharpness_result r;
+				float *p;
+
+				if (image_alloc(&c, cs, cs, 3, &err)) {
+					fprintf(stderr, "%s\n", err.msg);
+					exit(1);
+				}
+				for (y = 0; y < cs; y++)
+					for (x = 0; x < cs; x++)
+						for (ch = 0; ch < 3; ch++)
+							c.data[((size_t)y * cs + x) * 3 + ch] =
+								image_at(&img, x0 + x, y0 + y)[img.channels >= 3 ? ch : 0];
+				p = decoded(&c, is_normal);
+				n++;
+				if (!measure(p, cs, cs, is_normal, &r) &&
+				    (r.effective_resolution_uv[0] < SWEEP_MIN ||
+				     r.effective_resolution_uv[1] < SWEEP_MIN)) {
+					int e = r.axis[0].resampled || r.axis[1].resampled;
+
+					bad++;
+					enl += e;
+					printf("- %s %dx%d+%d+%d: %.3f / %.3f%s\n", name, cs, cs, x0, y0,
+					       r.effective_resolution_uv[0], r.effective_resolution_uv[1],
+					       e ? " (found enlarged)" : "");
+				}
+				free(p);
+				image_release(&c);
+			}
+	}
+	printf("%s: %d of %d crops under %.2f on an axis, %d of them found enlarged\n", name, bad, n,
+	       SWEEP_MIN, enl);
+	*total += n;
+	*low += bad;
+	*enlarged += enl;
+	image_release(&img);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
-	int i;
+	int i, sweep, total = 0, low = 0, enlarged = 0;
 
 	if (argc < 3) {
-		fprintf(stderr, "usage: resolution CROP MAP[:normal] ...\n");
+		fprintf(stderr, "usage: resolution CROP MAP[:normal] ...\n       resolution sweep MAP[:normal] ...\n");
 		return 2;
 	}
-	crop = atoi(argv[1]);
+	sweep = !strcmp(argv[1], "sweep");
+	crop_max = sweep ? 0 : atoi(argv[1]);
 	unsetenv("OCIO");
 	cfg = color_config_load(NULL, &err);
 	if (!cfg) {
 		fprintf(stderr, "colour config: %s\n", err.msg);
 		return 1;
 	}
-	for (i = 2; i < argc; i++)
-		one_map(argv[i]);
-	printf("\n%d of %d enlargement cells outside 10%% of the truth (marked !).\n", misses, cells);
+	if (sweep) {
+		printf("\nOriginals: crops of 256, 512, 1024 at a 3 x 3 grid of offsets reading under %.2f:\n\n",
+		       SWEEP_MIN);
+		for (i = 2; i < argc; i++)
+			sweep_map(argv[i], &total, &low, &enlarged);
+		printf("\n%d of %d crops of originals under %.2f on an axis, %d of them found enlarged.\n",
+		       low, total, SWEEP_MIN, enlarged);
+	} else {
+		for (i = 2; i < argc; i++)
+			one_map(argv[i]);
+		printf("\n%d of %d enlargement cells outside 10%% of the truth (marked !).\n", misses, cells);
+	}
 	color_config_free(cfg);
 	return 0;
 }

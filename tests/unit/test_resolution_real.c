@@ -214,11 +214,12 @@ static void enlargement_water_bottle(void)
 	 * fitted, flat texels say nothing), a decal edge's false source
 	 * gives way to the next candidate that shows locally, and each axis is
 	 * confirmed on the other's source lines.  Three cells still miss
-	 * (measured, docs/measurements.md): Lanczos-3 x3 in u (a decal's 52 of
-	 * 256 confirms), Lanczos-3 x1.5 in v (no v mirror allowed, its bands
-	 * on the source's columns 0.60 for 0.67) and triangle x4 in v (its
-	 * mirror does not confirm in the tiles of 64 source columns, its bands
-	 * read 0.36 for 0.25).
+	 * (measured, docs/measurements.md): Lanczos-3 x1.5 in v (no v mirror
+	 * allowed, its bands on the source's columns 0.60 for 0.67) and
+	 * triangle and Mitchell x2 in v (0.41 and 0.43 for 0.50: the mirror
+	 * confirms in too few of the tiles that are not flat paint, the bands
+	 * read).  Lanczos-3 x3 in u (a decal's false 52 of 256) and triangle
+	 * x4 in v, missed while flat tiles confirmed any source, read true.
 	 */
 	enlargements_of("WaterBottle base colour", &crop, 0, 3);
 	image_release(&crop);
@@ -622,6 +623,119 @@ static void decal_on_enlarged_base(void)
 	free(rgb);
 }
 
+/*
+ * Flat paint with one straight step at row n - n / 16, ending n / 16
+ * before the right edge, where a vertical one meets it (the WaterBottle's
+ * yellow / black border near row 960 of a 1024 crop): nothing was
+ * enlarged.  Each step is separable, rect(x) step(y), so its DCT flips
+ * signs about every index k with k y0 / n whole (y0 the first dark row)
+ * in every spectral row rect's DCT reaches, and candidates come up (96 of
+ * 256, 112 of 512, 208 of 1024, all tiles confirming); the tiles must not
+ * confirm them: a flat tile says nothing (resampling.c: a line without
+ * its mean, flat lines skipped; before, the window's leakage of the level
+ * was coherent at any frequency and every flat tile confirmed), nor does a
+ * tile whose lines all hold the same step (the control frequency).  No
+ * axis may be found enlarged.  (What the blur part reads of a lone step
+ * is printed, not asserted: 0.28 in v, its octaves are not a texture's.)
+ * The levels are linear, about the WaterBottle's paint and border.
+ */
+static float *flat_with_step(int n, int y0, const float *under)
+{
+	float *p = malloc((size_t)n * n * sizeof(float));
+	int x, y;
+
+	for (y = 0; y < n; y++)
+		for (x = 0; x < n; x++)
+			p[(size_t)y * n + x] = (under ? under[(size_t)y * n + x] : 0.0f) +
+					       (y < y0 || x >= n - n / 16 ? 0.509f : 0.016f);
+	return p;
+}
+
+static void flat_paint_with_a_straight_edge(void)
+{
+	static const int sizes[] = { 256, 512, 1024 };
+	struct sharpness_result r;
+	struct error err = ERROR_INIT;
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		int n = sizes[i];
+		float *p = flat_with_step(n, n - n / 16, NULL);
+
+		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+		printf("  flat paint, step at row %d of %d: u %.3f, v %.3f (sources %d, %d)\n", n - n / 16, n,
+		       r.effective_resolution_uv[0], r.effective_resolution_uv[1],
+		       r.axis[0].resampled ? r.axis[0].source : 0, r.axis[1].resampled ? r.axis[1].source : 0);
+		CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+		free(p);
+	}
+}
+
+/*
+ * The same step pasted on white noise enlarged 2x with Lanczos-3 (in
+ * float): the step is crisp, the rest is enlarged, and the map must still
+ * read its truth, 0.5 on both axes within the issue's 10%: the tiles of
+ * the noise confirm its mirror, those on the step say nothing.
+ */
+static void straight_edge_on_an_enlargement(void)
+{
+	int n = 512, m = n / 2, i;
+	float *src = malloc((size_t)m * m * sizeof(float)), *up = malloc((size_t)n * n * sizeof(float)), *p;
+	struct sharpness_result r;
+	struct error err = ERROR_INIT;
+
+	for (i = 0; i < m * m; i++)
+		src[i] = 0.2f * noise_at((uint32_t)i + 104729u);
+	CHECK_OK(resample_plane(src, m, m, up, n, n, RESAMPLE_LANCZOS3, &err), &err);
+	p = flat_with_step(n, n - n / 16, up);
+	CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+	printf("  2x noise with a step at row %d: u %.3f, v %.3f\n", n - n / 16,
+	       r.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+	CHECK(within(r.effective_resolution_uv[0], 0.5) && within(r.effective_resolution_uv[1], 0.5));
+	free(src);
+	free(up);
+	free(p);
+}
+
+/*
+ * The WaterBottle base colour's 1024 centre crop (flat yellow paint, a
+ * crisp logo, thin straight lines, the yellow / black border near its row
+ * 960): an original.  It read u 1.00, v 0.23, "enlarged from 1024x240",
+ * when every flat tile confirmed the border's false v source; it must read
+ * at least 0.9 on both axes (the bench's originals sweep).
+ */
+static void water_bottle_1024_original(void)
+{
+	char path[4096];
+	struct image img = { 0 }, crop = { 0 };
+	struct sharpness_result r;
+	struct error err = ERROR_INIT;
+	int n = 1024, x, y, c;
+
+	if (!test_data_path("water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", path, sizeof(path)))
+		TEST_SKIP("no WaterBottle base colour in %s", test_data_dir());
+	CHECK_OK(image_read(path, NULL, &img, NULL, &err), &err);
+	CHECK_OK(image_alloc(&crop, n, n, 3, &err), &err);
+	if (!img.data || !crop.data || img.width < 2 * n || img.height < 2 * n) {
+		CHECK(0);
+		image_release(&img);
+		image_release(&crop);
+		return;
+	}
+	for (y = 0; y < n; y++)
+		for (x = 0; x < n; x++)
+			for (c = 0; c < 3; c++)
+				crop.data[((size_t)y * n + x) * 3 + c] =
+					image_at(&img, n / 2 + x, n / 2 + y)[img.channels >= 3 ? c : 0];
+	if (!measure_stored(&crop, 0, &r)) {
+		printf("  WaterBottle 1024 centre crop: u %.3f, v %.3f\n", r.effective_resolution_uv[0],
+		       r.effective_resolution_uv[1]);
+		CHECK(r.effective_resolution_uv[0] >= 0.9 && r.effective_resolution_uv[1] >= 0.9);
+	}
+	image_release(&img);
+	image_release(&crop);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -648,6 +762,9 @@ int main(int argc, char **argv)
 			T(blur_follows_the_convention),
 			T(originals_and_jpeg_q80),
 			T(decal_on_enlarged_base),
+			T(flat_paint_with_a_straight_edge),
+			T(straight_edge_on_an_enlargement),
+			T(water_bottle_1024_original),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

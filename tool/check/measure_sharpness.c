@@ -197,10 +197,14 @@ cleanup:
  * Measured (docs/measurements.md): enlargements of the real maps' crops 62
  * to 100% of the tiles; the false mirrors of originals 17 to 49% (the
  * WaterBottle's flat paint and decals the most); of a blurred normal map
- * 50%, its bands reading 0.37 against 0.88.
+ * 50%, its bands reading 0.37 against 0.88.  Those shares counted tiles of
+ * flat paint, which confirmed any candidate (resampling.c, tiles_run);
+ * now that they say nothing the share asked is 0.45 (the bench's 256
+ * crops: 0.55 left 21 WaterBottle readings off, 0.45 15; the
+ * originals' sweep 12 of 58 crops under 0.9 at 0.45 and 0.55 alike).
  */
 #define CONFIRM_TILE 64
-#define CONFIRM_SHARE 0.55
+#define CONFIRM_SHARE 0.45
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,

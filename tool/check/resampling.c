@@ -43,10 +43,12 @@
  * under what a step's 1/f^2 power spectrum (Bracewell, "The Fourier
  * transform and its applications", the step's 1/(i 2 pi f)) carries over
  * from f0 - TILE_CONTROL_BINS bins, |Y(fc)|^2 fc^2 < TILE_EDGE_RATIO
- * |Y(f0 - 4)|^2 (f0 - 4)^2 (1 for a step).  Measured on the bench's 256
- * crops (docs/measurements.md): without the stopband exception the
- * WaterBottle's true v mirrors (its horizontal bands) were lost, 17 to 25
- * readings off; with it at 0.5, 19; at 0.8, 17, as before.
+ * |Y(f0 - 4)|^2 (f0 - 4)^2 (1 for a step).  Measured (docs/measurements.md,
+ * tests/bench/resolution.c): without the control 14 of the 58 crops of
+ * the originals' sweep read under 0.9 (8 of them found enlarged), with it
+ * 12 (5); without the stopband exception 11 (2), but the WaterBottle's
+ * true v mirrors (its horizontal bands) were lost, 15 to 25 of its 120
+ * readings of the bench's 256 crop off, SheenCloth's 33 to 41.
  */
 #define TILE_CONTROL_BINS 4
 #define TILE_EDGE_RATIO 0.8
@@ -609,13 +611,32 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 			}
 			if (!full)
 				continue;
-			lines++;
 			if (axis->nearest) {
+				lines++;
 				for (ii = 1; ii < tile; ii++) {
 					pairs += 1.0;
 					same += line[ii] == line[ii - 1];
 				}
 			} else {
+				/*
+				 * The line without its mean: the window's leakage of
+				 * the level, alike in every line, is coherent at any
+				 * frequency (a tile of flat paint confirmed every
+				 * candidate); a flat line says nothing.
+				 */
+				double sum = 0.0;
+				float lo = line[0], hi = line[0];
+
+				for (ii = 0; ii < tile; ii++) {
+					sum += line[ii];
+					lo = line[ii] < lo ? line[ii] : lo;
+					hi = line[ii] > hi ? line[ii] : hi;
+				}
+				if (lo == hi)
+					continue;
+				lines++;
+				for (ii = 0; ii < tile; ii++)
+					line[ii] -= (float)(sum / tile);
 				for (c = 0; c < nf; c++)
 					tile_line(line, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)c, tile, acc[c]);
 			}
