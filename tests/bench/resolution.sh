@@ -1,9 +1,12 @@
 #!/bin/sh
 # resolution.sh - the '## resolution' section of docs/benchmarks.md: the
 # full confusion table of the effective resolution (issue 9) from
-# BUILD/bench/resolution on 256x256 centre crops of the real maps; then
-# three 2048 maps as check reads them (an original, a v-only and a
-# both-axes enlargement) with the sharpness measure's CPU.
+# BUILD/bench/resolution on centre crops of the real maps of CROP = 1024
+# (each map cropped to min(CROP, its size): the 256 and 512 maps whole;
+# 512 under BENCH_QUICK); the originals sweep (crops of 256, 512, 1024 of
+# every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
+# both axes); then three 2048 maps as check reads them (an original, a
+# v-only and a both-axes enlargement) with the sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -14,8 +17,8 @@ FRAG=$2
 DATA=${LIGHTABLE_TEST_DATA:-$BENCH_ROOT/../shared/data}
 BIN=$BUILD/bench/resolution
 [ -x "$BIN" ] || bench_die "no '$BIN'; run 'make bench'"
-CROP=256
-[ "$BENCH_QUICK" = 1 ] && CROP=128
+CROP=1024
+[ "$BENCH_QUICK" = 1 ] && CROP=512
 MAPS="lee-perry-smith-head/original/Map-COL.jpg
 lee-perry-smith-head/original/Infinite-Level_02_Tangent_SmoothUV.jpg:normal
 water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png
@@ -23,16 +26,21 @@ sheen-cloth/original/technicalFabricSmall_basecolor_256.png
 openarena-sergei/original/skin.tga
 openarena-sergei/original/face.tga"
 args=
+colour=
 for m in $MAPS; do
 	f=${m%:normal}
 	[ -f "$DATA/$f" ] || bench_die "no map '$DATA/$f' (set LIGHTABLE_TEST_DATA)"
 	args="$args $DATA/$m"
+	[ "$f" = "$m" ] && colour="$colour $DATA/$m"
 done
-bench_log "resolution: the confusion table on ${CROP}x$CROP crops"
+bench_log "resolution: the confusion table on crops of up to ${CROP}x$CROP"
 t0=$(date +%s)
 # shellcheck disable=SC2086
 "$BIN" "$CROP" $args >"$BENCH_SECTION_WORK/table.md"
 t1=$(date +%s)
+bench_log "resolution: the originals sweep"
+# shellcheck disable=SC2086
+"$BIN" sweep $colour >"$BENCH_SECTION_WORK/sweep.md"
 
 # Full size, as check reads it: the WaterBottle's 2048 base colour as it
 # is, enlarged 2x along v only, and Map-COL enlarged 2x in both axes, named
@@ -80,7 +88,12 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo "blurs. $((t1 - t0)) s; command:"
 	echo
 	echo "    build/bench/resolution $CROP ../shared/data/MAP[:normal] ...   # tests/bench/resolution.sh"
+	echo
+	echo "Each map is cropped to min($CROP, its size) at its centre."
 	cat "$BENCH_SECTION_WORK/table.md"
+	echo
+	echo "The originals as they are (\`build/bench/resolution sweep\` on the colour maps):"
+	cat "$BENCH_SECTION_WORK/sweep.md"
 	echo
 	echo "Full size (\`lightable check -v --no-cache\`; the sharpness measure's CPU: check"
 	echo "minus check with sharpness off, medians of $REPEAT runs in turns, load $(cut -d' ' -f1-3 /proc/loadavg)):"
