@@ -13,9 +13,13 @@
  *   0x09/resdet: sign inversions about the candidate index); the
  *   statistic here is our own: the share of sign inversions about each
  *   candidate, over the 2-D DCT of the map averaged down to at most 128
- *   bands of rows (columns for v), so a long straight edge, which also
+ *   bands of rows (columns for v), so a long slanted edge, which also
  *   flips signs about some indices in every row it crosses, lands in a few
- *   spectral rows instead of all of them.
+ *   spectral rows instead of all of them.  An axis-aligned one does not:
+ *   rect(x) step(y) is separable, its DCT F(k_u) G(k_v) puts a copy of G,
+ *   odd about every k with k y0 / n whole, in every spectral row F
+ *   reaches; its false sources are left to the tiles, where a line across
+ *   such an edge is like all the others and says nothing.
  * - Pixel replication ("nearest"): whole columns (rows) repeat their
  *   neighbour in the pattern of m to n, line i repeating line i - 1 when
  *   (i m + p) mod n >= m for a phase p; the pattern is fitted for every m
@@ -81,7 +85,9 @@ void resampling_take(struct resampling_axis *a, int i, int n);
  * Where the map shows the signature it was found with, tile by tile (tile
  * x tile texels, 16 <= tile <= 256, nx * ny from the top left): out[t] is 1 when tile t shows
  * it along axis 'a' (0: u, 1: v), 0 when it does not, -1 when it has too
- * few masked texels to tell.  Interpolation: the mirror pairs about the
+ * few masked lines to tell (interpolation: lines that are not flat), or
+ * (interpolation) its lines are alike, as across a straight edge, with no
+ * stopband above f0.  Interpolation: the mirror pairs about the
  * source Nyquist f0 = source / (2 n) keep one phase over the tile (the
  * windowed spectrum obeys Y(f0 + d) Y(f0 - d) = e^(i phi) |Y(f0 - d)|^2
  * with phi fixed by where the source grid falls); replication: the tile
