@@ -132,35 +132,51 @@ static void table(const struct image *c, int is_normal, int v_only)
 	}
 }
 
-static void one_map(const char *arg)
+/* MAP[:normal]: reads the map into img; returns 1 for a normal map. Exits on failure. */
+static int read_map_arg(const char *arg, char *path, size_t size, struct image *img)
 {
-	char path[4096];
 	const char *colon = strrchr(arg, ':');
-	int is_normal = colon && !strcmp(colon, ":normal"), x, y, ch, s;
-	struct image img = { 0 }, c = { 0 };
+	int is_normal = colon && !strcmp(colon, ":normal");
 	struct error err = ERROR_INIT;
-	static const double sigmas[] = { 0.5, 1.0, 2.0, 4.0 };
 
-	snprintf(path, sizeof(path), "%.*s", is_normal ? (int)(colon - arg) : (int)strlen(arg), arg);
-	if (image_read(path, NULL, &img, NULL, &err)) {
+	snprintf(path, size, "%.*s", is_normal ? (int)(colon - arg) : (int)strlen(arg), arg);
+	if (image_read(path, NULL, img, NULL, &err)) {
 		fprintf(stderr, "%s\n", err.msg);
 		exit(1);
 	}
+	return is_normal;
+}
+
+/* The cs x cs square of img at (x0, y0), as RGB (a grey map's one channel thrice). Exits on failure. */
+static void crop_rgb(const struct image *img, int x0, int y0, int cs, struct image *c)
+{
+	struct error err = ERROR_INIT;
+	int x, y, ch;
+
+	if (image_alloc(c, cs, cs, 3, &err)) {
+		fprintf(stderr, "%s\n", err.msg);
+		exit(1);
+	}
+	for (y = 0; y < cs; y++)
+		for (x = 0; x < cs; x++)
+			for (ch = 0; ch < 3; ch++)
+				c->data[((size_t)y * cs + x) * 3 + ch] =
+					image_at(img, x0 + x, y0 + y)[img->channels >= 3 ? ch : 0];
+}
+
+static void one_map(const char *arg)
+{
+	char path[4096];
+	struct image img = { 0 }, c = { 0 };
+	int is_normal = read_map_arg(arg, path, sizeof(path), &img), s, ch;
+	static const double sigmas[] = { 0.5, 1.0, 2.0, 4.0 };
+
 	crop = crop_max;
 	if (crop > img.width)
 		crop = img.width;
 	if (crop > img.height)
 		crop = img.height;
-	if (image_alloc(&c, crop, crop, 3, &err)) {
-		fprintf(stderr, "%s\n", err.msg);
-		exit(1);
-	}
-	for (y = 0; y < crop; y++)
-		for (x = 0; x < crop; x++)
-			for (ch = 0; ch < 3; ch++)
-				c.data[((size_t)y * crop + x) * 3 + ch] =
-					image_at(&img, (img.width - crop) / 2 + x,
-						 (img.height - crop) / 2 + y)[img.channels >= 3 ? ch : 0];
+	crop_rgb(&img, (img.width - crop) / 2, (img.height - crop) / 2, crop, &c);
 	{
 		float *p = decoded(&c, is_normal);
 		struct sharpness_result r;
@@ -232,17 +248,10 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 {
 	static const int crops[] = { 256, 512, 1024 };
 	char path[4096];
-	const char *colon = strrchr(arg, ':'), *name;
-	int is_normal = colon && !strcmp(colon, ":normal"), k, ix, iy, x, y, ch, n = 0, bad = 0, enl = 0;
 	struct image img = { 0 };
-	struct error err = ERROR_INIT;
+	int is_normal = read_map_arg(arg, path, sizeof(path), &img), k, ix, iy, n = 0, bad = 0, enl = 0;
+	const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
 
-	snprintf(path, sizeof(path), "%.*s", is_normal ? (int)(colon - arg) : (int)strlen(arg), arg);
-	name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
-	if (image_read(path, NULL, &img, NULL, &err)) {
-		fprintf(stderr, "%s\n", err.msg);
-		exit(1);
-	}
 	for (k = 0; k < 3; k++) {
 		int cs = crops[k], nxo = img.width > cs ? 3 : 1, nyo = img.height > cs ? 3 : 1;
 
@@ -255,15 +264,7 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 				struct sharpness_result r;
 				float *p;
 
-				if (image_alloc(&c, cs, cs, 3, &err)) {
-					fprintf(stderr, "%s\n", err.msg);
-					exit(1);
-				}
-				for (y = 0; y < cs; y++)
-					for (x = 0; x < cs; x++)
-						for (ch = 0; ch < 3; ch++)
-							c.data[((size_t)y * cs + x) * 3 + ch] =
-								image_at(&img, x0 + x, y0 + y)[img.channels >= 3 ? ch : 0];
+				crop_rgb(&img, x0, y0, cs, &c);
 				p = decoded(&c, is_normal);
 				n++;
 				if (!measure(p, cs, cs, is_normal, &r) &&

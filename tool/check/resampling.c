@@ -53,6 +53,7 @@
 #define TILE_CONTROL_BINS 4
 #define TILE_EDGE_RATIO 0.8
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
+#define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
 #define TILE_REPEAT_SHARE 0.8	/* of the map's share of repeats a replicated tile shows */
 #define PI 3.14159265358979323846
@@ -550,7 +551,7 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
 	acc[1] += 2.0 * re[1] * im[1] + 2.0 * (re[0] * im[2] + im[0] * re[2]);
 	acc[2] += re[1] * re[1] + im[1] * im[1] + 2.0 * sqrt((re[0] * re[0] + im[0] * im[0]) *
 							     (re[2] * re[2] + im[2] * im[2]));
-	/* the control: Yc^2, |Yc|^2 (acc[3..5]), and |Y(f0 - TILE_CONTROL_BINS)|^2 */
+	/* the control: Yc^2 (acc[3..4]), |Yc|^2 (acc[5]), and |Y(f0 - TILE_CONTROL_BINS)|^2 (acc[6]) */
 	acc[3] += re[3] * re[3] - im[3] * im[3];
 	acc[4] += 2.0 * re[3] * im[3];
 	acc[5] += re[3] * re[3] + im[3] * im[3];
@@ -578,7 +579,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	for (t = 0; t < nx * ny; t++) {
 		int tw = a ? span : tile, th = a ? tile : span;
 		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
-		double acc[RESAMPLING_MAX_CANDIDATES][7], same = 0.0, pairs = 0.0;
+		double acc[RESAMPLING_MAX_CANDIDATES][TILE_ACC], same = 0.0, pairs = 0.0;
 		float line[256];
 
 		/*
