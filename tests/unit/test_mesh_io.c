@@ -2,26 +2,33 @@
  * test_mesh_io.c - mesh loading (io/mesh_io.h): per-corner
  * UVs and normals, welding, fan triangulation, materials by usemtl name,
  * topology facts, every refused input, and the real meshes in ../shared.
- * Small inputs are written into ./test_mesh_io.d (the test runs in a
- * scratch directory).
+ * Small inputs are written into a private folder under /tmp (scratch.h),
+ * removed when the test exits.
  */
 #include <errno.h>
 #include <stdint.h>
 #include <stdlib.h>
-#include <sys/stat.h>
 #include "io/mesh_io.h"
 #include "test.h"
 #include "test_data.h"
+#include "scratch.h"
 
-#define DIR "test_mesh_io.d"
+/* The scratch folder, made on first use and removed at exit. */
+static const char *dir(void)
+{
+	if (!scratch[0]) {
+		scratch_open("lt_mesh_io");
+		atexit(scratch_close);
+	}
+	return scratch;
+}
 
 static void write_file(const char *name, const void *data, size_t size)
 {
-	char path[256];
+	char path[512];
 	FILE *f;
 
-	mkdir(DIR, 0755);
-	snprintf(path, sizeof(path), DIR "/%s", name);
+	snprintf(path, sizeof(path), "%s/%s", dir(), name);
 	f = fopen(path, "wb");
 	if (!f) {
 		fprintf(stderr, "cannot write '%s': %s\n", path, strerror(errno));
@@ -36,12 +43,12 @@ static void write_text(const char *name, const char *text)
 	write_file(name, text, strlen(text));
 }
 
-/* Loads DIR/name; returns mesh_read's status. */
+/* Loads dir()/name; returns mesh_read's status. */
 static int load(const char *name, struct mesh *m, struct error *err)
 {
-	char path[256];
+	char path[512];
 
-	snprintf(path, sizeof(path), DIR "/%s", name);
+	snprintf(path, sizeof(path), "%s/%s", dir(), name);
 	error_clear(err);
 	return mesh_read(path, m, err);
 }
@@ -425,9 +432,8 @@ static void test_missing_file(void)
 	CHECK(mesh_read("no-such-dir/x.obj", &m, &err) == -1);
 	CHECK(err.code == ERR_IO);
 	CHECK(!strcmp(err.msg, "cannot open 'no-such-dir/x.obj': No such file or directory"));
-	mkdir(DIR, 0755);
 	error_clear(&err);
-	CHECK(mesh_read(DIR, &m, &err) == -1);
+	CHECK(mesh_read(dir(), &m, &err) == -1);
 	CHECK(err.code == ERR_IO);
 }
 
