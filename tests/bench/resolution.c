@@ -6,8 +6,8 @@
  * does; the same enlargements along v only; Gaussian blurs; the original.
  * Prints markdown: measured u / v per filter x factor (!: outside 10% of
  * the truth: 1 / factor along an enlarged axis, what the original reads
- * along one that is not, after the filter's own pass along it: see
- * kept_axis_taps); per map the readings off, u and v apart (of 120), and
+ * along one that is not, after the filter's own pass along it:
+ * kept_axis_pass); per map the readings off, u and v apart (of 120), and
  * in all the cells (u / v pairs, of 60 per map) with either off.
  * A map smaller than CROP is read whole (crop = min(CROP, its size)).
  *
@@ -91,77 +91,26 @@ static const char *mark(double v, double truth)
 }
 
 /*
- * The pass an enlargement along v makes along u, which it does not scale:
- * OpenImageIO's resize filters both axes, so along u every output texel
- * is the source's texels weighted by the kernel at whole-texel offsets,
- * the identity for an interpolating kernel (nearest, triangle, Catmull-Rom,
- * Lanczos-3: zero at every non-zero integer) but a blur for Mitchell
- * ((1, 16, 1) / 18: 1-texel stripes of 0 and 1 come out 0.056 and 0.944)
- * and Blackman-Harris (0.050 and 0.950).  The taps, offsets -TAPS_R ..
- * TAPS_R, read off an impulse column enlarged along v only.
- */
-#define TAPS_R 4
-
-static void kept_axis_taps(const char *filter, float taps[2 * TAPS_R + 1])
-{
-	struct image imp = { 0 }, up = { 0 };
-	struct error err = ERROR_INIT;
-	int x, y, w = 4 * TAPS_R + 1;
-
-	if (image_alloc(&imp, w, 16, 1, &err)) {
-		fprintf(stderr, "%s\n", err.msg);
-		exit(1);
-	}
-	for (y = 0; y < 16; y++)
-		for (x = 0; x < w; x++)
-			image_at(&imp, x, y)[0] = x == w / 2 ? 1.0f : 0.0f;
-	if (image_resize(&imp, w, 20, filter, &up, &err)) {
-		fprintf(stderr, "%s\n", err.msg);
-		exit(1);
-	}
-	for (x = -TAPS_R; x <= TAPS_R; x++)
-		taps[x + TAPS_R] = image_at(&up, w / 2 + x, 10)[0];
-	image_release(&imp);
-	image_release(&up);
-}
-
-/*
- * What the crop reads along u after that pass (the truth for u of a v-only
- * enlargement by 'filter'), in the stored values as the enlargement
- * filters them, rounded to 8 bits; what the original reads for an
- * identity pass.
+ * What the crop reads along u after the pass a v-only enlargement by
+ * 'filter' makes along u (kept_axis_pass: a blur for Mitchell and
+ * Blackman-Harris), in the stored values, rounded to 8 bits: the truth
+ * for u of that enlargement; what the original reads for an identity pass.
  */
 static double kept_axis_truth(const struct image *c, int is_normal, const char *filter)
 {
-	float taps[2 * TAPS_R + 1];
 	struct image b = { 0 };
 	struct sharpness_result r;
 	struct error err = ERROR_INIT;
 	double u = original_uv[0];
-	int x, y, ch, k, identity = 1;
+	int rc = kept_axis_pass(c, filter, &b, &err);
 	float *p;
 
-	kept_axis_taps(filter, taps);
-	for (k = 0; k <= 2 * TAPS_R; k++)
-		identity &= fabsf(taps[k] - (k == TAPS_R ? 1.0f : 0.0f)) < 1e-6f;
-	if (identity)
-		return u;
-	if (image_alloc(&b, crop, crop, 3, &err)) {
+	if (rc < 0) {
 		fprintf(stderr, "%s\n", err.msg);
 		exit(1);
 	}
-	for (y = 0; y < crop; y++)
-		for (x = 0; x < crop; x++)
-			for (ch = 0; ch < 3; ch++) {
-				float sum = 0.0f;
-
-				for (k = -TAPS_R; k <= TAPS_R; k++) {
-					int xs = x + k < 0 ? 0 : x + k >= crop ? crop - 1 : x + k;
-
-					sum += taps[k + TAPS_R] * image_at(c, xs, y)[ch];
-				}
-				image_at(&b, x, y)[ch] = sum;
-			}
+	if (rc == 1)
+		return u;
 	to_8bit(&b);
 	p = decoded(&b, is_normal);
 	if (!measure(p, crop, crop, is_normal, &r))

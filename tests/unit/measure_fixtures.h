@@ -1,8 +1,9 @@
 /*
  * measure_fixtures.h - the degradations the measurement tests apply to
  * maps whose answer is then known: a band limit (down by k and back up,
- * Lanczos-3 both ways: effective resolution 1/k) and a Gaussian blur.
- * Included by test_measure.c and test_measure_real.c only.
+ * Lanczos-3 both ways: effective resolution 1/k), a Gaussian blur, and
+ * the pass an OpenImageIO enlargement along v makes along u.  Included by
+ * the measurement tests and tests/bench/resolution.c.
  */
 #ifndef LT_MEASURE_FIXTURES_H
 #define LT_MEASURE_FIXTURES_H
@@ -10,7 +11,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include "core/image.h"
 #include "core/resample.h"
+#include "io/image_io.h"
 #include "test.h"
 
 /* Downsamples src by k and back up into out, both with Lanczos-3. */
@@ -64,6 +67,61 @@ static inline void gaussian_blur(const float *src, float *out, int w, int h, dou
 	}
 	free(tmp);
 	free(kw);
+}
+
+/*
+ * The pass an enlargement along v makes along u, which it does not scale:
+ * OpenImageIO's resize filters both axes, so along u every output texel
+ * is the source's texels weighted by the kernel at whole-texel offsets:
+ * the identity for an interpolating kernel (nearest, triangle, Catmull-Rom,
+ * Lanczos-3: zero at every non-zero integer), a blur for Mitchell ((1, 16,
+ * 1) / 18: 1-texel stripes of 0 and 1 come out 0.056 and 0.944) and
+ * Blackman-Harris (0.050 and 0.950).  The taps, at offsets -KEPT_TAPS_R ..
+ * KEPT_TAPS_R, are read off an impulse column enlarged along v only; out
+ * is img (any channels, stored values) after them along u, clamped at the
+ * borders.  Returns 1 for the identity (out not made), 0, or -1 (err).
+ */
+#define KEPT_TAPS_R 4
+
+static inline int kept_axis_pass(const struct image *img, const char *filter, struct image *out,
+				 struct error *err)
+{
+	struct image imp = { 0 }, up = { 0 };
+	float taps[2 * KEPT_TAPS_R + 1];
+	int x, y, c, k, w = 4 * KEPT_TAPS_R + 1, identity = 1;
+
+	if (image_alloc(&imp, w, 16, 1, err))
+		return -1;
+	for (y = 0; y < 16; y++)
+		for (x = 0; x < w; x++)
+			image_at(&imp, x, y)[0] = x == w / 2 ? 1.0f : 0.0f;
+	if (image_resize(&imp, w, 20, filter, &up, err)) {
+		image_release(&imp);
+		return -1;
+	}
+	for (k = -KEPT_TAPS_R; k <= KEPT_TAPS_R; k++) {
+		taps[k + KEPT_TAPS_R] = image_at(&up, w / 2 + k, 10)[0];
+		identity &= fabsf(taps[k + KEPT_TAPS_R] - (k == 0 ? 1.0f : 0.0f)) < 1e-6f;
+	}
+	image_release(&imp);
+	image_release(&up);
+	if (identity)
+		return 1;
+	if (image_alloc(out, img->width, img->height, img->channels, err))
+		return -1;
+	for (y = 0; y < img->height; y++)
+		for (x = 0; x < img->width; x++)
+			for (c = 0; c < img->channels; c++) {
+				float sum = 0.0f;
+
+				for (k = -KEPT_TAPS_R; k <= KEPT_TAPS_R; k++) {
+					int xs = x + k < 0 ? 0 : x + k >= img->width ? img->width - 1 : x + k;
+
+					sum += taps[k + KEPT_TAPS_R] * image_at(img, xs, y)[c];
+				}
+				image_at(out, x, y)[c] = sum;
+			}
+	return 0;
 }
 
 #endif

@@ -122,16 +122,33 @@ static int within(double measured, double truth)
 /*
  * Every filter x factor on one crop, enlarged in both axes (v_only 0:
  * both readings within 10% of 1 / factor) or along v only (u within 10%
- * of what the crop itself reads); misses printed, at most 'allowed' of
- * the 30.
+ * of what the crop reads after the filter's own pass along u,
+ * kept_axis_pass: Mitchell and Blackman-Harris blur the axis they keep);
+ * misses printed, at most 'allowed' of the 30.
  */
 static void misses_of(const char *label, const struct image *crop, int is_normal, int v_only, int allowed)
 {
 	struct sharpness_result r0;
+	double u0[6];
 	int f, k, bad = 0;
 
 	if (v_only && measure_stored(crop, is_normal, &r0))
 		return;
+	for (f = 0; f < 6 && v_only; f++) {
+		struct image pass = { 0 };
+		struct sharpness_result rp;
+		struct error err = ERROR_INIT;
+		int rc = kept_axis_pass(crop, filters[f], &pass, &err);
+
+		CHECK_OK(rc < 0 ? -1 : 0, &err);
+		u0[f] = r0.effective_resolution_uv[0];
+		if (rc == 0) {
+			to_8bit(&pass);
+			if (!measure_stored(&pass, is_normal, &rp))
+				u0[f] = rp.effective_resolution_uv[0];
+			image_release(&pass);
+		}
+	}
 	for (f = 0; f < 6; f++)
 		for (k = 0; k < 5; k++) {
 			int m = (int)lround(CROP / factors[k]);
@@ -149,14 +166,14 @@ static void misses_of(const char *label, const struct image *crop, int is_normal
 				image_release(&up);
 				continue;
 			}
-			ok = v_only ? within(r.effective_resolution_uv[0], r0.effective_resolution_uv[0])
+			ok = v_only ? within(r.effective_resolution_uv[0], u0[f])
 				    : within(r.effective_resolution_uv[0], truth) &&
 				      within(r.effective_resolution_uv[1], truth);
 			if (!ok) {
 				fprintf(stderr, "%s %s x%.2f%s: u %.3f v %.3f, truth %.3f%s\n", label, filters[f],
 					factors[k], v_only ? " in v" : "", r.effective_resolution_uv[0],
-					r.effective_resolution_uv[1], v_only ? r0.effective_resolution_uv[0] : truth,
-					v_only ? " (u: the crop's)" : "");
+					r.effective_resolution_uv[1], v_only ? u0[f] : truth,
+					v_only ? " (u: the crop's after the filter's pass along u)" : "");
 				bad++;
 			}
 			image_release(&small);
@@ -241,18 +258,21 @@ static void v_only_of(const char *label, const struct image *crop, int allowed)
  * crops).  What still misses (measured, docs/measurements.md): on the
  * WaterBottle 4x of triangle, Mitchell, Lanczos-3 (its v found 2x) and
  * Blackman-Harris and Mitchell 1.25x, 0.77 to 0.88; on sergei's soft
- * face.tga Mitchell and Blackman-Harris (non-interpolating: the rows
- * picked are blurred along v, which dims the top u octave's high-v part)
- * and triangle / Catmull-Rom 2x and 3x (the same droop: their rows lie up
- * to a quarter of a source texel off).  Before the source-lines rules: 11,
- * 10 and 21 of 30 off; before the rows were read under candidates too
- * (sharpness_of_planes): 0, 14 and 9.
+ * face.tga Mitchell and Blackman-Harris 2x and 3x (non-interpolating: the
+ * rows picked are blurred along v, which dims the top u octave's high-v
+ * part) and triangle 2x, 3x, Catmull-Rom 2x (the same droop: their rows
+ * lie up to a quarter of a source texel off), 0.486 to 0.564.  The truth
+ * for u is the crop after the filter's own pass along u (kept_axis_pass):
+ * against the crop itself face.tga's Mitchell and Blackman-Harris missed
+ * at every factor (13 of 30; Mitchell's pass alone reads 0.562 for 0.639).
+ * Before the source-lines rules: 11, 10 and 21 of 30 off; before the rows
+ * were read under candidates too (sharpness_of_planes): 0, 14 and 9.
  */
 static void v_only_u_of_real_maps(void)
 {
 	static const struct { const char *rel; int x0, y0, allowed; const char *label; } maps[] = {
 		{ "openarena-sergei/original/skin.tga", 128, 128, 0, "sergei skin.tga" },
-		{ "openarena-sergei/original/face.tga", 0, 0, 13, "sergei face.tga" },
+		{ "openarena-sergei/original/face.tga", 0, 0, 7, "sergei face.tga" },
 		{ "water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 896, 896, 5,
 		  "WaterBottle base colour" },
 	};
@@ -483,6 +503,62 @@ static void v_only_reads_u_as_the_source(void)
 			image_release(&small);
 			image_release(&up);
 		}
+	image_release(&src);
+	free(white);
+}
+
+/*
+ * A soft source enlarged along v by the kernels that blend the rows picked
+ * (triangle and Catmull-Rom at off phases, Mitchell and Blackman-Harris at
+ * every phase) reads along u what the source reads after the kernel's own
+ * pass along u (kept_axis_pass): white noise blurred with sigma 1 and 1.5,
+ * 1.5x to 3x, in float.  The blend dims u's finer octaves a little
+ * (measured -4.4% to +3.2%; tolerance 5%, from that).  It is the guard
+ * against lifting them: reading the finer octaves over the lower half of
+ * v's frequencies, scaled as the reference octave (measured and dropped,
+ * docs/measurements.md "The u droop of soft maps"), read these 0.3% to 11%
+ * sharper than the source, since an isotropic blur dims the upper half of
+ * v's frequencies as a blend does.
+ */
+static void v_only_blend_reads_u_as_the_source(void)
+{
+	static const char *const fs[] = { "triangle", "catmull-rom", "mitchell", "blackman-harris" };
+	static const double sig[] = { 1.0, 1.5 };
+	struct error err = ERROR_INIT;
+	struct image src = { 0 }, small = { 0 }, up = { 0 }, pass = { 0 };
+	struct sharpness_result r0, r;
+	float *white = malloc((size_t)CROP * CROP * sizeof(float));
+	size_t i;
+	int f, k, s;
+
+	CHECK_OK(image_alloc(&src, CROP, CROP, 1, &err), &err);
+	for (i = 0; i < (size_t)CROP * CROP; i++)
+		white[i] = noise_at((uint32_t)i);
+	for (s = 0; s < 2; s++) {
+		gaussian_blur(white, src.data, CROP, CROP, sig[s]);
+		for (f = 0; f < 4; f++)
+			for (k = 1; k < 4; k++) {
+				int m = (int)lround(CROP / factors[k]), rc;
+
+				CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
+				rc = kept_axis_pass(&small, fs[f], &pass, &err);
+				CHECK_OK(rc < 0 ? -1 : 0, &err);
+				CHECK_OK(measure_sharpness(rc ? small.data : pass.data, CROP, m, NULL, &r0, &err),
+					 &err);
+				if (!rc)
+					image_release(&pass);
+				CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
+				CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
+				printf("  white noise, sigma %.1f, %s x%.1f in v: u %.3f (source %.3f), v %.3f\n",
+				       sig[s], fs[f], factors[k], r.effective_resolution_uv[0],
+				       r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+				CHECK(fabs(r.effective_resolution_uv[0] / r0.effective_resolution_uv[0] - 1.0) <=
+				      0.05);
+				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+				image_release(&small);
+				image_release(&up);
+			}
+	}
 	image_release(&src);
 	free(white);
 }
@@ -886,6 +962,7 @@ int main(int argc, char **argv)
 			T(enlargement_water_bottle),
 			T(own_resampler_and_one_axis),
 			T(v_only_reads_u_as_the_source),
+			T(v_only_blend_reads_u_as_the_source),
 			T(v_only_replication_reads_the_source),
 			T(v_only_u_of_real_maps),
 			T(v_only_u_across_candidates),
