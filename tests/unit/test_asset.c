@@ -156,6 +156,8 @@ static void test_rig(void)
 	CHECK_NEAR(e[1], 0.99, 1e-12);
 	rig_sun_irradiance(&r, e);
 	CHECK_NEAR(e[0], 4.0, 1e-12);
+	/* incident light: 4 + 1.1 (0.2126 + 0.7152 * 0.9 + 0.0722 * 0.7) = 4.997502 */
+	CHECK_NEAR(rig_incident_luminance(&r), 4.997502, 1e-9);
 
 	path = scratch_file("bad.rig", "[sun]\ndirection = 0 0 0\n");
 	error_clear(&err);

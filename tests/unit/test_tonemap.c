@@ -93,6 +93,41 @@ static void exposure_and_monotone(void)
 	}
 }
 
+/*
+ * The metering's inverse: the stops that bring a scene value to a display
+ * value.  Checked against the closed form: f(y) = r with r = t f(W) + E/F
+ * in the uncancelled curve is the quadratic (1 - r) A y^2 + (C - r) B y +
+ * D (E - r F) = 0 in y = bias 2^EV x, solved in double.  The bisection
+ * runs to 2^-64 of [0, W / bias] and the curve in float (a relative 1e-6,
+ * SHADING-REFERENCE's table tolerance above), whose slope near grey is
+ * ~0.3 per unit of y: 1e-5 in stops is ample and 1e-3 would already miss
+ * a wrong bias.
+ */
+static void exposure_for_inverts_the_curve(void)
+{
+	struct tonemap tm = shipped();
+	double targets[3] = { 0.05, 0.18, 0.9 }, scenes[3] = { 0.18 * 4.997502, 1.0, 0.01 };
+	int i, j;
+
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) {
+			double t = targets[i], x = scenes[j], r = t / tm.white_scale + tm.e / tm.f;
+			double qa = (1.0 - r) * tm.a, qb = (tm.c - r) * tm.b, qc = tm.d * (tm.e - r * tm.f);
+			double y = (-qb + sqrt(qb * qb - 4.0 * qa * qc)) / (2.0 * qa);
+			double ev = tonemap_exposure_for(&tm, x, t);
+			float v[3] = { (float)x, (float)x, (float)x };
+
+			CHECK_NEAR(ev, log2(y / (tm.exposure_bias * x)), 1e-5);
+			tonemap_apply(&tm, v, 1, (float)ev);
+			CHECK_NEAR(v[0], t, 1e-5);
+		}
+	/* the standard rig's grey card: -1.77 stops (docs/render.md) */
+	CHECK_NEAR(tonemap_exposure_for(&tm, 0.18 * 4.997502, 0.18), -1.772, 0.0005);
+	CHECK(tonemap_exposure_for(&tm, 0.0, 0.18) == 0.0);
+	CHECK(tonemap_exposure_for(&tm, 1.0, 1.0) == 0.0);
+	CHECK(tonemap_exposure_for(&tm, NAN, 0.18) == 0.0);
+}
+
 /* The GDC slide set loads too: f(W) = 0.867301 (SHADING-REFERENCE 6.1). */
 static void gdc_set(void)
 {
@@ -139,7 +174,7 @@ static void load_errors(void)
 int main(int argc, char **argv)
 {
 	static const struct test_case cases[] = {
-		T(reference_table), T(apply_clamps), T(exposure_and_monotone), T(gdc_set),
+		T(reference_table), T(apply_clamps), T(exposure_and_monotone), T(gdc_set), T(exposure_for_inverts_the_curve),
 		T(load_errors),
 	};
 	int rc;

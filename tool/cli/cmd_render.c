@@ -32,6 +32,7 @@
 
 #define RENDER_DEFAULT_SIZE 1024
 #define RENDER_DEFAULT_AA 2
+#define METER_GREY 0.18	/* the photographer's 18% grey card, and display middle grey (sRGB code 118) */
 #define RENDER_DEFAULT_FOV 30.0	/* vertical; a portrait lens: 2 atan(12 / 45) on a 24 mm high frame */
 
 enum view_choice { VIEW_BOTH = 0, VIEW_SUN, VIEW_SHADOW };
@@ -82,7 +83,7 @@ static const struct cli_option render_options[] = {
 	  "side by side (default)" },
 	{ "sweep", 0, "N", O_SWEEP, "N sun azimuths around the asset at the rig's elevation,\n"
 	  "one sheet (2..360)" },
-	{ "exposure", 0, "EV", O_EXPOSURE, "exposure of the display image in stops (default 0)" },
+	{ "exposure", 0, "EV", O_EXPOSURE, "stops over the rig's incident metering (default 0)" },
 	{ "display", 0, "NAME", O_DISPLAY, "OpenColorIO display (default: the config's)" },
 	{ "view-transform", 0, "NAME", O_VIEW_TRANSFORM, "OpenColorIO view (default: the display's)" },
 	{ "exr", 0, "FILE", O_EXR, "also write the linear beauty (before exposure and tonemap)" },
@@ -328,6 +329,7 @@ static int claim_outputs(struct render_run *r, struct error *err)
 static int load(struct render_run *r, struct error *err)
 {
 	struct render_scene_options so;
+	struct tonemap tm;
 	char rig_path[4096];
 
 	r->colors = color_config_load(r->a.colorconfig, err);
@@ -341,8 +343,14 @@ static int load(struct render_run *r, struct error *err)
 		return -1;
 	if (r->rig.sun_angular_diameter_deg == 0.0 && r->a.sun_samples > 1)
 		r->a.sun_samples = 1;	/* a point sun: one ray says it all */
-	if (display_init(&r->disp, r->colors, NULL, r->a.display, r->a.view_transform,
-			 (float)r->a.exposure, err))
+	/*
+	 * --exposure adds to the rig's incident metering: an 18% grey card
+	 * facing the sun shows as display middle grey (linear 0.18).
+	 */
+	if (tonemap_load(NULL, &tm, err) ||
+	    display_init(&r->disp, r->colors, &tm, r->a.display, r->a.view_transform,
+			 (float)(r->a.exposure + tonemap_exposure_for(&tm, METER_GREY * rig_incident_luminance(&r->rig),
+									 METER_GREY)), err))
 		return -1;
 	memset(&so, 0, sizeof(so));
 	so.materials.colors = r->colors;

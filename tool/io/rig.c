@@ -116,3 +116,13 @@ void rig_ambient_irradiance(const struct rig *r, double e[3])
 	for (i = 0; i < 3; i++)
 		e[i] = r->ambient_color[i] * r->ambient_intensity;
 }
+
+double rig_incident_luminance(const struct rig *r)
+{
+	double s[3], a[3];
+
+	rig_sun_irradiance(r, s);
+	rig_ambient_irradiance(r, a);
+	/* ITU-R BT.709 luminance weights */
+	return 0.2126 * (s[0] + a[0]) + 0.7152 * (s[1] + a[1]) + 0.0722 * (s[2] + a[2]);
+}

@@ -39,5 +39,10 @@ int rig_load(const char *path, struct rig *r, struct error *err);
 /* Linear irradiance of each light (color * intensity), per channel. */
 void rig_sun_irradiance(const struct rig *r, double e[3]);
 void rig_ambient_irradiance(const struct rig *r, double e[3]);
+/*
+ * Rec. 709 luminance of E_sun + E_ambient: the light on a card facing the
+ * sun under the open sky, what an incident-light meter reads.
+ */
+double rig_incident_luminance(const struct rig *r);
 
 #endif

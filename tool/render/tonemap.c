@@ -148,6 +148,24 @@ float tonemap_curve(const struct tonemap *tm, float x)
 	return filmic(tm, tm->exposure_bias * x) * tm->white_scale;
 }
 
+double tonemap_exposure_for(const struct tonemap *tm, double scene, double display)
+{
+	double lo = 0.0, hi = tm->white / tm->exposure_bias;
+	int i;
+
+	if (!(scene > 0.0) || !(display > 0.0 && display < 1.0) || isinf(scene))
+		return 0.0;
+	for (i = 0; i < 64; i++) {	/* 2^-64 of the range: past float's precision */
+		double mid = 0.5 * (lo + hi);
+
+		if (tonemap_curve(tm, (float)mid) < display)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return log2(0.5 * (lo + hi) / scene);
+}
+
 void tonemap_apply(const struct tonemap *tm, float *rgb, size_t n, float exposure_ev)
 {
 	float scale = tm->exposure_bias * exp2f(exposure_ev);

@@ -33,6 +33,14 @@ int tonemap_prepare(struct tonemap *tm, const char *where, struct error *err);
 float tonemap_curve(const struct tonemap *tm, float x);
 
 /*
+ * The exposure in stops that brings the scene value 'scene' (> 0) to
+ * 'display' (in (0, 1)) through the curve: the curve's own inverse, by
+ * bisection (it rises on [0, W / bias], from 0 to 1).  0 when either is
+ * out of range.
+ */
+double tonemap_exposure_for(const struct tonemap *tm, double scene, double display);
+
+/*
  * n RGB pixels (3n floats) in place: times 2^exposure_ev, then the clamped
  * curve per channel.  NaN and negative values give 0, +Inf gives 1.
  */
