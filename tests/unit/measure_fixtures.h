@@ -75,8 +75,8 @@ static inline void gaussian_blur(const float *src, float *out, int w, int h, dou
  * is the source's texels weighted by the kernel at whole-texel offsets:
  * the identity for an interpolating kernel (nearest, triangle, Catmull-Rom,
  * Lanczos-3: zero at every non-zero integer), a blur for Mitchell ((1, 16,
- * 1) / 18: 1-texel stripes of 0 and 1 come out 0.056 and 0.944) and
- * Blackman-Harris (0.050 and 0.950).  The taps, at offsets -KEPT_TAPS_R ..
+ * 1) / 18: 1-texel stripes of 0 and 1 come out 0.111 and 0.889) and
+ * Blackman-Harris (0.100 and 0.900).  The taps, at offsets -KEPT_TAPS_R ..
  * KEPT_TAPS_R, are read off an impulse column enlarged along v only; out
  * is img (any channels, stored values) after them along u, clamped at the
  * borders.  Returns 1 for the identity (out not made), 0, or -1 (err).
