@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "check/measure.h"
+#include "check/resampling.h"
 #include "core/resample.h"
 #include "core/sampling.h"
 #include "test.h"
@@ -83,6 +84,49 @@ static void flat_paint_is_not_replication(void)
 	free(p);
 }
 
+/*
+ * A tile whose rows are one profile, a soft step (an erf of sigma 2
+ * texels, each row the same up to a scale of 1 to 1.5), says nothing about
+ * a source of 26 of 64 texels along u: its rows agree in phase at every
+ * frequency (coherence exactly 1 at the candidate and at the control) and
+ * the Gaussian's fall, exp(-2 (pi sigma f)^2) in amplitude, leaves a
+ * "stopband" of 10^-3 of a step's 1/f^2 at f0 + 4 bins, which alone let
+ * the tile confirm any candidate (the WaterBottle's right border, 105 of
+ * 512).  A tile of the same profile with independent noise of 1/50 of the
+ * step on each row (lines no longer one profile) still is judged: the
+ * rule leaves the edges' stopband exception as it was.
+ */
+static void one_profile_says_nothing(void)
+{
+	int n = 64, x, y, k;
+
+	for (k = 0; k < 2; k++) {
+		float *p = malloc((size_t)n * n * sizeof(float));
+		struct plane_src src = { p, NULL, 0, n, n };
+		struct resampling_axis ax;
+		signed char out = 9;
+		struct error err = ERROR_INIT;
+
+		memset(&ax, 0, sizeof(ax));
+		ax.detected = 1;
+		ax.ncand = 1;
+		ax.cand[0] = ax.source = 26;
+		ax.resolution = 26.0 / n;
+		for (y = 0; y < n; y++)
+			for (x = 0; x < n; x++)
+				p[(size_t)y * n + x] = (float)((1.0 + 0.5 * y / n) *
+					0.5 * (1.0 + erf((x - 31.5) / (2.0 * sqrt(2.0)))) +
+					(k ? 0.02 * (unit_hash(7, (uint32_t)(y * n + x)) - 0.5) : 0.0));
+		CHECK_OK(resampling_tiles_candidates(&src, NULL, &ax, 0, n, n, NULL, 1, 1, &out, &err), &err);
+		if (k == 0)
+			CHECK(out == -1);
+		else
+			CHECK(out >= 0);
+		free(p);
+	}
+}
+
 TEST_MAIN("resampling",
 	  T(replication_beside_flat_paint),
-	  T(flat_paint_is_not_replication))
+	  T(flat_paint_is_not_replication),
+	  T(one_profile_says_nothing))

@@ -52,6 +52,19 @@
  */
 #define TILE_CONTROL_BINS 4
 #define TILE_EDGE_RATIO 0.8
+/*
+ * A tile whose lines are one profile (the control's coherence this close
+ * to 1: every line the same up to scale, as across a soft vertical edge or
+ * ramp that spans the tile) is one line, and a stopband in one line's
+ * spectrum is the profile's own softness as much as an interpolation's:
+ * it says nothing either.  Measured (docs/measurements.md, "False sources
+ * on originals"): the WaterBottle's 512 crop at (1536, 0) confirmed a
+ * false u source 105 of 512 in 4 of 6 judged tiles, three of them such
+ * tiles at the map's right border (coherence 1.000 at the candidate and
+ * the control, stopband ratio 0.06); 0.99 and 0.999 change the same
+ * readings, none of the bench's.
+ */
+#define TILE_ONE_PROFILE 0.99
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
@@ -654,11 +667,13 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 				const double *q = acc[c];
 				double fp = f0[c] + (double)TILE_CONTROL_BINS / tile;
 				double fm = f0[c] - (double)TILE_CONTROL_BINS / tile;
+				double ctl = hypot(q[3], q[4]);
 				int yes = q[2] > 0.0 && hypot(q[0], q[1]) >= TILE_MIN_COHERENCE * q[2];
 
-				if (yes && q[5] > 0.0 && hypot(q[3], q[4]) >= TILE_MIN_COHERENCE * q[5] &&
-				    q[5] * fp * fp >= TILE_EDGE_RATIO * q[6] * fm * fm)
-					yes = -1;	/* lines alike, no stopband: an edge says nothing */
+				/* lines alike with no stopband (an edge), or one profile: nothing */
+				if (yes && q[5] > 0.0 && ctl >= TILE_MIN_COHERENCE * q[5] &&
+				    (ctl >= TILE_ONE_PROFILE * q[5] || q[5] * fp * fp >= TILE_EDGE_RATIO * q[6] * fm * fm))
+					yes = -1;
 				out[(size_t)c * nt + (size_t)t] = (signed char)yes;
 			}
 		}

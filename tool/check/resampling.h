@@ -87,7 +87,8 @@ void resampling_take(struct resampling_axis *a, int i, int n);
  * it along axis 'a' (0: u, 1: v), 0 when it does not, -1 when it has too
  * few masked lines to tell (interpolation: lines that are not flat), or
  * (interpolation) its lines are alike, as across a straight edge, with no
- * stopband above f0.  Interpolation: the mirror pairs about the
+ * stopband above f0, or are one profile (every line the same up to
+ * scale: one line's stopband is its own softness).  Interpolation: the mirror pairs about the
  * source Nyquist f0 = source / (2 n) keep one phase over the tile (the
  * windowed spectrum obeys Y(f0 + d) Y(f0 - d) = e^(i phi) |Y(f0 - d)|^2
  * with phi fixed by where the source grid falls); replication: the tile
