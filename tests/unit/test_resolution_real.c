@@ -864,6 +864,30 @@ static void water_bottle_1024_original(void)
 	image_release(&crop);
 }
 
+/*
+ * The WaterBottle base colour's 512 crop at (1536, 0), an original: its
+ * u read 0.205, "enlarged from 105", from 4 of 6 judged tiles, three of
+ * them at the map's right border where every row is one soft profile
+ * (resampling.c, TILE_ONE_PROFILE).  u must read at least 0.9 and not be
+ * found enlarged (the bench's originals sweep).  Its v (0.324, a false
+ * source of 166 in 5 of 8 tiles) is still open (docs/measurements.md).
+ */
+static void water_bottle_512_border(void)
+{
+	struct image crop = { 0 };
+	struct sharpness_result r;
+
+	if (!crop_sized("water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 1536, 0, 512, &crop))
+		TEST_SKIP("no WaterBottle base colour in %s", test_data_dir());
+	if (!measure_stored(&crop, 0, &r)) {
+		printf("  WaterBottle 512 crop at (1536, 0): u %.3f, v %.3f\n", r.effective_resolution_uv[0],
+		       r.effective_resolution_uv[1]);
+		CHECK(!r.axis[0].resampled);
+		CHECK(r.effective_resolution_uv[0] >= 0.9);
+	}
+	image_release(&crop);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -895,6 +919,7 @@ int main(int argc, char **argv)
 			T(flat_paint_with_a_straight_edge),
 			T(straight_edge_on_an_enlargement),
 			T(water_bottle_1024_original),
+			T(water_bottle_512_border),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
