@@ -94,7 +94,9 @@ static void flat_paint_is_not_replication(void)
  * the tile confirm any candidate (the WaterBottle's right border, 105 of
  * 512).  A tile of the same profile with independent noise of 1/50 of the
  * step on each row (lines no longer one profile) still is judged: the
- * rule leaves the edges' stopband exception as it was.
+ * rule leaves the edges' stopband exception as it was.  Rows scaled in
+ * float keep the control's coherence within rounding of 1, over the
+ * 0.9999 the rule asks.
  */
 static void one_profile_says_nothing(void)
 {

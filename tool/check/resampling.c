@@ -61,10 +61,12 @@
  * on originals"): the WaterBottle's 512 crop at (1536, 0) confirmed a
  * false u source 105 of 512 in 4 of 6 judged tiles, three of them such
  * tiles at the map's right border (coherence 1.000 at the candidate and
- * the control, stopband ratio 0.06); 0.99 and 0.999 change the same
- * readings, none of the bench's.
+ * the control, stopband ratio 0.06).  Only lines equal to rounding count:
+ * at 0.99 or 0.999 the WaterBottle's 1024 crop lost three true u sources
+ * (Catmull-Rom 1.5x and 2x, Lanczos-3 1.5x; 35 of its 120 readings off for
+ * 32), at 0.9999 none.
  */
-#define TILE_ONE_PROFILE 0.99
+#define TILE_ONE_PROFILE 0.9999
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
