@@ -14,7 +14,9 @@
  * 'sweep' reads originals only: crops of 256, 512 and 1024 of every map
  * given, at a 3 x 3 grid of offsets (0, the middle and the far end along
  * each axis, where the crop fits), each of which should read at least
- * SWEEP_MIN on both axes; it prints the count that do not, and which.
+ * SWEEP_MIN on both axes; it prints the count that do not, and which, and
+ * per map the range of the crops' blockiness (deblock.h: the JPEG grid
+ * harmonics rule of resampling.c asks for it).
  *
  *   resolution CROP MAP[:normal] ...      (tests/bench/resolution.sh runs both)
  *   resolution sweep MAP[:normal] ...
@@ -288,6 +290,7 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 	char path[4096];
 	struct image img = { 0 };
 	int is_normal = read_map_arg(arg, path, sizeof(path), &img), k, ix, iy, n = 0, bad = 0, enl = 0;
+	double bmin = HUGE_VAL, bmax = -HUGE_VAL;
 	const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
 
 	for (k = 0; k < 3; k++) {
@@ -305,9 +308,15 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 				crop_rgb(&img, x0, y0, cs, &c);
 				p = decoded(&c, is_normal);
 				n++;
-				if (!measure(p, cs, cs, is_normal, &r) &&
-				    (r.effective_resolution_uv[0] < SWEEP_MIN ||
-				     r.effective_resolution_uv[1] < SWEEP_MIN)) {
+				if (measure(p, cs, cs, is_normal, &r)) {
+					free(p);
+					image_release(&c);
+					continue;
+				}
+				bmin = fmin(bmin, r.blockiness);
+				bmax = fmax(bmax, r.blockiness);
+				if (r.effective_resolution_uv[0] < SWEEP_MIN ||
+				    r.effective_resolution_uv[1] < SWEEP_MIN) {
 					int e = r.axis[0].resampled || r.axis[1].resampled;
 
 					bad++;
@@ -320,8 +329,8 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 				image_release(&c);
 			}
 	}
-	printf("%s: %d of %d crops under %.2f on an axis, %d of them found enlarged\n", name, bad, n,
-	       SWEEP_MIN, enl);
+	printf("%s: %d of %d crops under %.2f on an axis, %d of them found enlarged (blockiness %.2f to %.2f)\n",
+	       name, bad, n, SWEEP_MIN, enl, bmin, bmax);
 	*total += n;
 	*low += bad;
 	*enlarged += enl;

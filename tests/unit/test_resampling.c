@@ -16,6 +16,8 @@
 #include "core/sampling.h"
 #include "test.h"
 
+#define PI 3.14159265358979323846
+
 /* Uniform [0, 1) from a counter: the same map on every run. */
 static double unit_hash(uint32_t seed, uint32_t i)
 {
@@ -128,7 +130,95 @@ static void one_profile_says_nothing(void)
 	}
 }
 
+/*
+ * p (n x n, n a multiple of 8) with every 8x8 block from (0, 0) coded as a
+ * baseline JPEG codes it (ITU-T T.81 A.3.3: the orthonormal 2-D DCT-II of
+ * the block) with its coefficients u >= 6 or v >= 6 zeroed, as a q~90
+ * quantiser zeroes them in most of Map-COL's blocks, and the rest kept.
+ */
+static void block_lowpassed(float *p, int n)
+{
+	double basis[8][8], blk[8][8], tmp[8][8];
+	int bx, by, u, v, x, y;
+
+	for (u = 0; u < 8; u++)
+		for (x = 0; x < 8; x++)
+			basis[u][x] = (u ? sqrt(2.0 / 8.0) : sqrt(1.0 / 8.0)) * cos((2 * x + 1) * u * PI / 16.0);
+	for (by = 0; by < n; by += 8)
+		for (bx = 0; bx < n; bx += 8) {
+			for (v = 0; v < 8; v++)	/* rows: tmp[y][u] */
+				for (u = 0; u < 8; u++) {
+					tmp[v][u] = 0.0;
+					for (x = 0; x < 8; x++)
+						tmp[v][u] += basis[u][x] * p[(size_t)(by + v) * n + bx + x];
+				}
+			for (v = 0; v < 8; v++)	/* columns: blk[v][u] */
+				for (u = 0; u < 8; u++) {
+					blk[v][u] = 0.0;
+					for (y = 0; y < 8; y++)
+						blk[v][u] += basis[v][y] * tmp[y][u];
+					if (u >= 6 || v >= 6)
+						blk[v][u] = 0.0;
+				}
+			for (y = 0; y < 8; y++)	/* inverse: the basis is orthonormal */
+				for (u = 0; u < 8; u++) {
+					tmp[y][u] = 0.0;
+					for (v = 0; v < 8; v++)
+						tmp[y][u] += basis[v][y] * blk[v][u];
+				}
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++) {
+					double s = 0.0;
+
+					for (u = 0; u < 8; u++)
+						s += basis[u][x] * tmp[y][u];
+					p[(size_t)(by + y) * n + bx + x] = (float)s;
+				}
+		}
+}
+
+/*
+ * The JPEG grid harmonics (resampling.c, GRID_MIN_BLOCKINESS): white noise
+ * of 256 with its blocks' coefficients 6 and 7 zeroed has a zero with sign
+ * flips at 256 * 6 / 8 = 192 along both axes, which read as an enlargement
+ * from 192 (0.750), as Map-COL's crops did.  It is not found enlarged.
+ * The same coding of noise enlarged 2x (bilinear, 128 to 256) keeps its
+ * true source at the harmonic u = 4 (n / 2), a factor of the issue: 0.5
+ * along both axes, within half a texel of the source (the DCT reads whole
+ * indices).
+ */
+static void jpeg_grid_harmonics_are_not_sources(void)
+{
+	int n = 256, k, i;
+
+	for (k = 0; k < 2; k++) {
+		int m = k ? n / 2 : n;
+		float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
+		struct sharpness_result r;
+		struct error err = ERROR_INIT;
+
+		for (i = 0; i < m * m; i++)
+			src[i] = (float)(0.25 + 0.5 * unit_hash(21, (uint32_t)i));
+		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
+		block_lowpassed(p, n);
+		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+		printf("  %s: blockiness %.2f, u %.3f%s, v %.3f%s\n", k ? "2x" : "original", r.blockiness,
+		       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+		       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+		if (k == 0) {
+			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+		} else {
+			CHECK(r.axis[0].resampled && r.axis[1].resampled);
+			CHECK_NEAR(r.effective_resolution_uv[0], 0.5, 0.5 / n);
+			CHECK_NEAR(r.effective_resolution_uv[1], 0.5, 0.5 / n);
+		}
+		free(src);
+		free(p);
+	}
+}
+
 TEST_MAIN("resampling",
 	  T(replication_beside_flat_paint),
 	  T(flat_paint_is_not_replication),
-	  T(one_profile_says_nothing))
+	  T(one_profile_says_nothing),
+	  T(jpeg_grid_harmonics_are_not_sources))

@@ -964,6 +964,38 @@ static void water_bottle_512_border(void)
 	image_release(&crop);
 }
 
+/*
+ * Map-COL's 256 crops at (0, 384), (768, 384) and (384, 768), 8-aligned
+ * with the JPEG's block grid: its quantiser's zeroed coefficients 6 and 7
+ * left mirrors at 192 of 256 that were found enlarged (v, v, u 0.750; the
+ * bench's originals sweep).  With the JPEG grid harmonics rule
+ * (resampling.c, GRID_MIN_BLOCKINESS; the crops' blockiness 1.68 to 2.04)
+ * neither axis is found enlarged.  The blur part then reads them 0.72 to
+ * 0.86, not 0.9 (an open question, docs/measurements.md), so the reading
+ * asked is the default threshold, sharpness.min_resolution = 0.65: not
+ * flagged.
+ */
+static void map_col_jpeg_grid(void)
+{
+	static const int at[3][2] = { { 0, 384 }, { 768, 384 }, { 384, 768 } };
+	int i;
+
+	for (i = 0; i < 3; i++) {
+		struct image crop = { 0 };
+		struct sharpness_result r;
+
+		if (!crop_sized("lee-perry-smith-head/original/Map-COL.jpg", at[i][0], at[i][1], 256, &crop))
+			TEST_SKIP("no Lee Perry-Smith Map-COL.jpg in %s", test_data_dir());
+		if (!measure_stored(&crop, 0, &r)) {
+			printf("  Map-COL 256 crop at (%d, %d): blockiness %.2f, u %.3f, v %.3f\n", at[i][0],
+			       at[i][1], r.blockiness, r.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+			CHECK(r.effective_resolution >= 0.65);
+		}
+		image_release(&crop);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -997,6 +1029,7 @@ int main(int argc, char **argv)
 			T(straight_edge_on_an_enlargement),
 			T(water_bottle_1024_original),
 			T(water_bottle_512_border),
+			T(map_col_jpeg_grid),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

@@ -353,7 +353,7 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 		return error_set(err, ERR_FORMAT, "cannot measure %s: the map is flat", what);
 	blur[0] = blur_resolution(bands->energy_u, bands->nbands);
 	blur[1] = blur_resolution(bands->energy_v, bands->nbands);
-	if (resample && resampling_detect(*rc, &planes[0], mask, rs, err))
+	if (resample && resampling_detect(*rc, &planes[0], mask, bands->blockiness, rs, err))
 		return -1;
 	if (!resample)
 		return 0;

@@ -67,6 +67,28 @@
  * 32), at 0.9999 none.
  */
 #define TILE_ONE_PROFILE 0.9999
+/*
+ * JPEG grid harmonics.  A baseline JPEG codes 8x8 blocks (ITU-T T.81) and
+ * its quantiser zeroes whole high coefficients u of them (at q~90 u = 6,
+ * 7 of most blocks).  Along an axis of n texels, n a multiple of 8 and the
+ * block grid at texel 0, the global DCT-II basis at index n u / 8 is,
+ * block by block, +- the block DCT's basis u, so the zeroed coefficients
+ * leave the global spectrum a zero with sign flips about n u / 8, a mirror
+ * like an enlargement's (docs/measurements.md, "False sources on
+ * originals": Map-COL's 256 crops at 192 and 224).  Of those indices only
+ * u = 2 and 4 (n / 4, n / 2) are sources of the issue's factors (1.25,
+ * 1.5, 2, 3, 4: n / 1.25 .. n / 4), so when the map is blocky enough to
+ * carry the grid, a candidate within GRID_REACH of n u / 8 for the other u
+ * is not taken.  The cost: a JPEG enlarged by exactly 8/7, 4/3, 8/5, 8/3
+ * (or 8) with its grid aligned is not found enlarged (the blur part still
+ * reads it).  The blockiness (deblock.h) of whole maps: the JPEG originals
+ * 1.29 (the Lee tangent map) and 1.40 (Map-COL), the PNG and TGA ones 0.94
+ * to 1.04 (docs/measurements.md; crops spread much wider, 0 to 5.7, where
+ * flat paint leaves few steps to compare).
+ */
+#define GRID_BLOCK 8
+#define GRID_MIN_BLOCKINESS 1.2
+#define GRID_REACH 1
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
@@ -226,7 +248,17 @@ cleanup:
  * too, above or below the true source (the WaterBottle's about 52 of 256
  * in u, under an enlargement's 85).
  */
-static void pick(const long long *inv, const long long *pairs, int n, struct resampling_axis *a)
+/* Index c of an axis of n texels is a JPEG grid harmonic the sources of the issue's factors miss. */
+static int grid_harmonic(int c, int n)
+{
+	int u = (int)lround((double)c * GRID_BLOCK / n);
+
+	if (n % GRID_BLOCK || u == 2 || u == 4 || u <= 0 || u >= GRID_BLOCK)
+		return 0;
+	return abs(c - n / GRID_BLOCK * u) <= GRID_REACH;
+}
+
+static void pick(const long long *inv, const long long *pairs, int n, int grid, struct resampling_axis *a)
 {
 	int lo = n / MIN_FACTOR_DIV > HALF_WIDTH + 1 ? n / MIN_FACTOR_DIV : HALF_WIDTH + 1;
 	int hi = n - n / MAX_DIV > n - HALF_WIDTH - 1 ? n - HALF_WIDTH - 1 : n - n / MAX_DIV, c, best = -1;
@@ -234,7 +266,7 @@ static void pick(const long long *inv, const long long *pairs, int n, struct res
 
 #define SHARE(i) (pairs[i] > 0 ? 2.0 * (double)inv[i] / (double)pairs[i] - 1.0 : -1.0)
 	for (c = lo; c <= hi; c++)
-		if (best < 0 || SHARE(c) > SHARE(best))
+		if ((!grid || !grid_harmonic(c, n)) && (best < 0 || SHARE(c) > SHARE(best)))
 			best = c;
 	if (best < 0 || SHARE(best) < MIN_SCORE)
 		return;
@@ -243,6 +275,8 @@ static void pick(const long long *inv, const long long *pairs, int n, struct res
 		s[0] = SHARE(c - 1);
 		s[1] = SHARE(c);
 		s[2] = SHARE(c + 1);
+		if (grid && grid_harmonic(c, n))
+			continue;
 		if (c == best || (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK &&
 				  s[1] >= s[0] && s[1] >= s[2])) {
 			a->cand[a->ncand] = c;
@@ -488,7 +522,7 @@ cleanup:
 /* -- both --------------------------------------------------------------- */
 
 /* Along an axis of n texels; the bands are g lines each of 'lines' in all. */
-static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplanes,
+static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplanes, int grid,
 		       struct resampling_axis *a, struct error *err)
 {
 	long long *inv = calloc((size_t)n, sizeof(long long)), *pairs = calloc((size_t)n, sizeof(long long));
@@ -502,7 +536,7 @@ static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplane
 		if (add_votes(bands + (size_t)p * (size_t)nb * (size_t)n, nb, n, g, lines - (nb - 1) * g,
 			      inv, pairs, err))
 			goto cleanup;
-	pick(inv, pairs, n, a);
+	pick(inv, pairs, n, grid, a);
 	ret = 0;
 cleanup:
 	free(inv);
@@ -511,15 +545,18 @@ cleanup:
 }
 
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
-		      const uint8_t *mask, struct resampling_result *out, struct error *err)
+		      const uint8_t *mask, double blockiness, struct resampling_result *out,
+		      struct error *err)
 {
+	int grid = blockiness >= GRID_MIN_BLOCKINESS;
+
 	memset(out, 0, sizeof(*out));
 	out->u.resolution = out->v.resolution = 1.0;
 	if (count_repeats(plane0, mask, out, err))
 		return -1;
-	if (!out->u.detected && detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, &out->u, err))
+	if (!out->u.detected && detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, grid, &out->u, err))
 		return -1;
-	if (!out->v.detected && detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, &out->v, err))
+	if (!out->v.detected && detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, grid, &out->v, err))
 		return -1;
 	return 0;
 }

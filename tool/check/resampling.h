@@ -73,10 +73,14 @@ void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
 
 /*
  * Detects from the collected rows, and from repeats in planes[0] over the
- * masked texels (mask NULL: all).  Fails only out of memory.
+ * masked texels (mask NULL: all).  blockiness: the map's (deblock.h); a
+ * map blocky enough to carry a JPEG grid takes no source at the grid
+ * harmonics n u / 8 that no factor of the issue has (u = 1, 3, 5, 6, 7;
+ * resampling.c, GRID_MIN_BLOCKINESS).  Fails only out of memory.
  */
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
-		      const uint8_t *mask, struct resampling_result *out, struct error *err);
+		      const uint8_t *mask, double blockiness, struct resampling_result *out,
+		      struct error *err);
 
 /* Makes candidate i the axis's source (n: the axis's size in texels). */
 void resampling_take(struct resampling_axis *a, int i, int n);
