@@ -79,10 +79,11 @@
  * u = 2 and 4 (n / 4, n / 2) are sources of the issue's factors (1.25,
  * 1.5, 2, 3, 4: n / 1.25 .. n / 4), so when the map is blocky enough to
  * carry the grid, a candidate within GRID_REACH of n u / 8 for the other u
- * is not taken.  The cost: a JPEG enlarged by exactly 8/7, 4/3, 8/5, 8/3
- * (or 8) with its grid aligned is not found enlarged (the blur part still
- * reads it).  The blockiness (deblock.h) of whole maps: the JPEG originals
- * 1.29 (the Lee tangent map) and 1.40 (Map-COL), the PNG and TGA ones 0.94
+ * is not taken (u = 1, n / 8, is under the n / 5 searched).  The cost: a
+ * JPEG enlarged by exactly 8/7, 4/3, 8/5 or 8/3 with its grid aligned, or
+ * a map that reads as blocky without being a JPEG, is not found enlarged
+ * by the DCT (the blur part still reads it).  The blockiness (deblock.h) of whole maps: the JPEG originals
+ * 1.29 (the Lee tangent map) and 1.40 (Map-COL), the PNG and TGA ones 0.88
  * to 1.04 (docs/measurements.md; crops spread much wider, 0 to 5.7, where
  * flat paint leaves few steps to compare).
  */
