@@ -1,7 +1,8 @@
 /*
  * sweep_pictures.c - the render's picture outputs on frames known in
  * closed form, for tests/cli/test_sweep_page.sh: a white Lambert sphere
- * under the standard rig's numbers, lit by a sun sweeping round it.
+ * under a sun and sky of fixed irradiance (below, not the standard rig's
+ * 4 and 1.1, and shown at EV 0: no metering), lit by a sun sweeping round it.
  *
  *   sweep_pictures OUT_DIR N [SIZE]
  *
