@@ -82,10 +82,11 @@
  * is not taken (u = 1, n / 8, is under the n / 5 searched).  The cost: a
  * JPEG enlarged by exactly 8/7, 4/3, 8/5 or 8/3 with its grid aligned, or
  * a map that reads as blocky without being a JPEG, is not found enlarged
- * by the DCT (the blur part still reads it).  The blockiness (deblock.h) of whole maps: the JPEG originals
- * 1.29 (the Lee tangent map) and 1.40 (Map-COL), the PNG and TGA ones 0.88
- * to 1.04 (docs/measurements.md; crops spread much wider, 0 to 5.7, where
- * flat paint leaves few steps to compare).
+ * by the DCT (the blur part still reads it).  The blockiness (deblock.h)
+ * of whole maps: the JPEG originals 1.29 (the Lee tangent map) and 1.40
+ * (Map-COL), the PNG and TGA ones 0.88 to 1.04 (docs/measurements.md;
+ * crops spread much wider, 0 to 5.7, where flat paint leaves few steps to
+ * compare).
  */
 #define GRID_BLOCK 8
 #define GRID_MIN_BLOCKINESS 1.2
@@ -238,17 +239,6 @@ cleanup:
 	return ret;
 }
 
-/*
- * The source sizes the shares of inversions allow, smallest first: the
- * smaller local maxima within SCORE_SLACK of the best (an enlargement by k
- * also flips signs about 3m when 3m < n, and pixel replication about every
- * odd multiple of m, as strongly as about m), then the best, when it
- * reaches MIN_SCORE.  The axis takes the first; the caller may move on to
- * the next when one does not show locally (resampling_take): a decal's
- * edges on flat paint flip signs about some indices over the whole map
- * too, above or below the true source (the WaterBottle's about 52 of 256
- * in u, under an enlargement's 85).
- */
 /* Index c of an axis of n texels is a JPEG grid harmonic the sources of the factors miss. */
 static int grid_harmonic(int c, int n)
 {
@@ -259,6 +249,18 @@ static int grid_harmonic(int c, int n)
 	return abs(c - n / GRID_BLOCK * u) <= GRID_REACH;
 }
 
+/*
+ * The source sizes the shares of inversions allow, smallest first: the
+ * smaller local maxima within SCORE_SLACK of the best (an enlargement by k
+ * also flips signs about 3m when 3m < n, and pixel replication about every
+ * odd multiple of m, as strongly as about m), then the best, when it
+ * reaches MIN_SCORE.  The axis takes the first; the caller may move on to
+ * the next when one does not show locally (resampling_take): a decal's
+ * edges on flat paint flip signs about some indices over the whole map
+ * too, above or below the true source (the WaterBottle's about 52 of 256
+ * in u, under an enlargement's 85).  With grid set (a blocky map), no
+ * JPEG grid harmonic is a candidate, nor the best (GRID_MIN_BLOCKINESS).
+ */
 static void pick(const long long *inv, const long long *pairs, int n, int grid, struct resampling_axis *a)
 {
 	int lo = n / MIN_FACTOR_DIV > HALF_WIDTH + 1 ? n / MIN_FACTOR_DIV : HALF_WIDTH + 1;
@@ -555,9 +557,11 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 	out->u.resolution = out->v.resolution = 1.0;
 	if (count_repeats(plane0, mask, out, err))
 		return -1;
-	if (!out->u.detected && detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, grid, &out->u, err))
+	if (!out->u.detected &&
+	    detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, grid, &out->u, err))
 		return -1;
-	if (!out->v.detected && detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, grid, &out->v, err))
+	if (!out->v.detected &&
+	    detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, grid, &out->v, err))
 		return -1;
 	return 0;
 }
