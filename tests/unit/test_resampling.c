@@ -185,14 +185,15 @@ static void block_lowpassed(float *p, int n)
  * The same coding of noise enlarged 2x (bilinear, 128 to 256) keeps its
  * true source at the harmonic u = 4 (n / 2), a factor of the issue: 0.5
  * along both axes, within half a texel of the source (the DCT reads whole
- * indices).
+ * indices); and noise enlarged 8/3 (96 to 256) its source at u = 3, a
+ * coefficient no JPEG quantiser of quality 80 or more zeroes: 0.375.
  */
 static void jpeg_grid_harmonics_are_not_sources(void)
 {
 	int n = 256, k, i;
 
-	for (k = 0; k < 2; k++) {
-		int m = k ? n / 2 : n;
+	for (k = 0; k < 3; k++) {
+		int m = k == 0 ? n : k == 1 ? n / 2 : 3 * n / 8;
 		float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
 		struct sharpness_result r;
 		struct error err = ERROR_INIT;
@@ -202,15 +203,16 @@ static void jpeg_grid_harmonics_are_not_sources(void)
 		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
 		block_lowpassed(p, n);
 		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
-		printf("  %s: blockiness %.2f, u %.3f%s, v %.3f%s\n", k ? "2x" : "original", r.blockiness,
+		printf("  %s: blockiness %.2f, u %.3f%s, v %.3f%s\n", k == 0 ? "original" : k == 1 ? "2x" : "8/3x",
+		       r.blockiness,
 		       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
 		       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
 		if (k == 0) {
 			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
 		} else {
 			CHECK(r.axis[0].resampled && r.axis[1].resampled);
-			CHECK_NEAR(r.effective_resolution_uv[0], 0.5, 0.5 / n);
-			CHECK_NEAR(r.effective_resolution_uv[1], 0.5, 0.5 / n);
+			CHECK_NEAR(r.effective_resolution_uv[0], (double)m / n, 0.5 / n);
+			CHECK_NEAR(r.effective_resolution_uv[1], (double)m / n, 0.5 / n);
 		}
 		free(src);
 		free(p);

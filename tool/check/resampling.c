@@ -75,20 +75,22 @@
  * block by block, +- the block DCT's basis u, so the zeroed coefficients
  * leave the global spectrum a zero with sign flips about n u / 8, a mirror
  * like an enlargement's (docs/measurements.md, "False sources on
- * originals": Map-COL's 256 crops at 192 and 224).  Of those indices only
- * u = 2 and 4 (n / 4, n / 2) are sources of the issue's factors (1.25,
- * 1.5, 2, 3, 4: n / 1.25 .. n / 4), so when the map is blocky enough to
- * carry the grid, a candidate within GRID_REACH of n u / 8 for the other u
- * is not taken (u = 1, n / 8, is under the n / 5 searched).  The cost: a
- * JPEG enlarged by exactly 8/7, 4/3, 8/5 or 8/3 with its grid aligned, or
- * a map that reads as blocky without being a JPEG, is not found enlarged
- * by the DCT (the blur part still reads it).  The blockiness (deblock.h)
+ * originals": Map-COL's 256 crops at 192 and 224, the tangent map's at
+ * 160).  So when the map is blocky enough to carry the grid, a candidate
+ * within GRID_REACH of n u / 8 for u >= GRID_FIRST_ZEROED is not taken:
+ * the coefficients a quantiser of quality 80 to 95 zeroes.  The lower ones
+ * stay sources (u = 2, 4: 4x, 2x; u = 3: 8/3x, which the rule must not
+ * hide).  The cost: a JPEG enlarged by exactly 8/7, 4/3 or 8/5 with its
+ * grid aligned (896, 768, 640 to 1024), or a map that reads as blocky
+ * without being a JPEG, is not found enlarged by the DCT (the blur part
+ * still reads it).  The blockiness (deblock.h)
  * of whole maps: the JPEG originals 1.29 (the Lee tangent map) and 1.40
  * (Map-COL), the PNG and TGA ones 0.88 to 1.04 (docs/measurements.md;
  * crops spread much wider, 0 to 5.7, where flat paint leaves few steps to
  * compare).
  */
 #define GRID_BLOCK 8
+#define GRID_FIRST_ZEROED 5
 #define GRID_MIN_BLOCKINESS 1.2
 #define GRID_REACH 1
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
@@ -239,12 +241,12 @@ cleanup:
 	return ret;
 }
 
-/* Index c of an axis of n texels is a JPEG grid harmonic the sources of the issue's factors miss. */
+/* Index c of an axis of n texels is a JPEG grid harmonic of a zeroed coefficient (u >= GRID_FIRST_ZEROED). */
 static int grid_harmonic(int c, int n)
 {
 	int u = (int)lround((double)c * GRID_BLOCK / n);
 
-	if (n % GRID_BLOCK || u == 2 || u == 4 || u <= 0 || u >= GRID_BLOCK)
+	if (n % GRID_BLOCK || u < GRID_FIRST_ZEROED || u >= GRID_BLOCK)
 		return 0;
 	return abs(c - n / GRID_BLOCK * u) <= GRID_REACH;
 }
