@@ -2,8 +2,9 @@
  * measure_fixtures.h - the degradations the measurement tests apply to
  * maps whose answer is then known: a band limit (down by k and back up,
  * Lanczos-3 both ways: effective resolution 1/k), a Gaussian blur, and
- * the pass an OpenImageIO enlargement along v makes along u.  Included by
- * the measurement tests and tests/bench/resolution.c.
+ * the pass an OpenImageIO enlargement along v makes along u, and the 8x8
+ * block DCT the JPEG fixtures code blocks with.  Included by the
+ * measurement tests and tests/bench/resolution.c.
  */
 #ifndef LT_MEASURE_FIXTURES_H
 #define LT_MEASURE_FIXTURES_H
@@ -67,6 +68,60 @@ static inline void gaussian_blur(const float *src, float *out, int w, int h, dou
 	}
 	free(tmp);
 	free(kw);
+}
+
+/*
+ * A baseline JPEG block's transform (ITU-T T.81 A.3.3): the orthonormal
+ * 8-point DCT-II basis c[u][x], coefficients coef[v][u] of a block
+ * blk[y][x] (rows, then columns), and back (the basis is orthonormal, so
+ * its transpose inverts it).
+ */
+static inline void dct8_basis(double c[8][8])
+{
+	int u, x;
+
+	for (u = 0; u < 8; u++)
+		for (x = 0; x < 8; x++)
+			c[u][x] = (u ? sqrt(2.0 / 8.0) : sqrt(1.0 / 8.0)) *
+				  cos((2 * x + 1) * u * 3.14159265358979323846 / 16.0);
+}
+
+static inline void dct8_forward(const double c[8][8], const double blk[8][8], double coef[8][8])
+{
+	double t[8][8];
+	int u, v, x, y;
+
+	for (y = 0; y < 8; y++)
+		for (u = 0; u < 8; u++) {
+			t[y][u] = 0.0;
+			for (x = 0; x < 8; x++)
+				t[y][u] += c[u][x] * blk[y][x];
+		}
+	for (v = 0; v < 8; v++)
+		for (u = 0; u < 8; u++) {
+			coef[v][u] = 0.0;
+			for (y = 0; y < 8; y++)
+				coef[v][u] += c[v][y] * t[y][u];
+		}
+}
+
+static inline void dct8_inverse(const double c[8][8], const double coef[8][8], double blk[8][8])
+{
+	double t[8][8];
+	int u, v, x, y;
+
+	for (y = 0; y < 8; y++)
+		for (u = 0; u < 8; u++) {
+			t[y][u] = 0.0;
+			for (v = 0; v < 8; v++)
+				t[y][u] += c[v][y] * coef[v][u];
+		}
+	for (y = 0; y < 8; y++)
+		for (x = 0; x < 8; x++) {
+			blk[y][x] = 0.0;
+			for (u = 0; u < 8; u++)
+				blk[y][x] += c[u][x] * t[y][u];
+		}
 }
 
 /*

@@ -226,43 +226,28 @@ static void jpeg_like(float *p, int w, int h, int quality)
 		49, 64, 78, 87, 103, 121, 120, 101, 72, 92, 95, 98, 112, 100, 103, 99
 	};
 	double c[8][8], scale = quality < 50 ? 5000.0 / quality : 200.0 - 2.0 * quality;
-	int u, x, bx, by;
+	int u, v, x, y, bx, by;
 
-	for (u = 0; u < 8; u++)
-		for (x = 0; x < 8; x++)
-			c[u][x] = (u ? sqrt(0.25) : sqrt(0.125)) * cos((2 * x + 1) * u * PI / 16);
+	dct8_basis(c);
 	for (by = 0; by + 8 <= h; by += 8)
 		for (bx = 0; bx + 8 <= w; bx += 8) {
-			double blk[8][8], t[8][8], q[8][8];
-			int v, y, i, j;
+			double blk[8][8], coef[8][8];
 
 			for (y = 0; y < 8; y++)
 				for (x = 0; x < 8; x++)
 					blk[y][x] = 255.0 * p[(size_t)(by + y) * w + bx + x] - 128.0;
-			for (y = 0; y < 8; y++)
-				for (u = 0; u < 8; u++) {
-					t[y][u] = 0;
-					for (x = 0; x < 8; x++)
-						t[y][u] += c[u][x] * blk[y][x];
-				}
+			dct8_forward(c, blk, coef);
 			for (v = 0; v < 8; v++)
 				for (u = 0; u < 8; u++) {
-					double s = 0, step = floor((k1[v * 8 + u] * scale + 50) / 100);
+					double step = floor((k1[v * 8 + u] * scale + 50) / 100);
 
-					for (y = 0; y < 8; y++)
-						s += c[v][y] * t[y][u];
 					step = step < 1 ? 1 : step;
-					q[v][u] = step * floor(s / step + 0.5);
+					coef[v][u] = step * floor(coef[v][u] / step + 0.5);
 				}
-			for (i = 0; i < 8; i++)
-				for (j = 0; j < 8; j++) {
-					double s = 0;
-
-					for (v = 0; v < 8; v++)
-						for (u = 0; u < 8; u++)
-							s += c[v][i] * c[u][j] * q[v][u];
-					p[(size_t)(by + i) * w + bx + j] = (float)((s + 128.0) / 255.0);
-				}
+			dct8_inverse(c, coef, blk);
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					p[(size_t)(by + y) * w + bx + x] = (float)((blk[y][x] + 128.0) / 255.0);
 		}
 }
 

@@ -14,9 +14,9 @@
 #include "check/resampling.h"
 #include "core/resample.h"
 #include "core/sampling.h"
+#include "measure_fixtures.h"
 #include "test.h"
 
-#define PI 3.14159265358979323846
 
 /* Uniform [0, 1) from a counter: the same map on every run. */
 static double unit_hash(uint32_t seed, uint32_t i)
@@ -138,42 +138,24 @@ static void one_profile_says_nothing(void)
  */
 static void block_lowpassed(float *p, int n)
 {
-	double basis[8][8], blk[8][8], tmp[8][8];
+	double c[8][8], blk[8][8], coef[8][8];
 	int bx, by, u, v, x, y;
 
-	for (u = 0; u < 8; u++)
-		for (x = 0; x < 8; x++)
-			basis[u][x] = (u ? sqrt(2.0 / 8.0) : sqrt(1.0 / 8.0)) * cos((2 * x + 1) * u * PI / 16.0);
+	dct8_basis(c);
 	for (by = 0; by < n; by += 8)
 		for (bx = 0; bx < n; bx += 8) {
-			for (v = 0; v < 8; v++)	/* rows: tmp[y][u] */
-				for (u = 0; u < 8; u++) {
-					tmp[v][u] = 0.0;
-					for (x = 0; x < 8; x++)
-						tmp[v][u] += basis[u][x] * p[(size_t)(by + v) * n + bx + x];
-				}
-			for (v = 0; v < 8; v++)	/* columns: blk[v][u] */
-				for (u = 0; u < 8; u++) {
-					blk[v][u] = 0.0;
-					for (y = 0; y < 8; y++)
-						blk[v][u] += basis[v][y] * tmp[y][u];
-					if (u >= 6 || v >= 6)
-						blk[v][u] = 0.0;
-				}
-			for (y = 0; y < 8; y++)	/* inverse: the basis is orthonormal */
-				for (u = 0; u < 8; u++) {
-					tmp[y][u] = 0.0;
-					for (v = 0; v < 8; v++)
-						tmp[y][u] += basis[v][y] * blk[v][u];
-				}
 			for (y = 0; y < 8; y++)
-				for (x = 0; x < 8; x++) {
-					double s = 0.0;
-
-					for (u = 0; u < 8; u++)
-						s += basis[u][x] * tmp[y][u];
-					p[(size_t)(by + y) * n + bx + x] = (float)s;
-				}
+				for (x = 0; x < 8; x++)
+					blk[y][x] = p[(size_t)(by + y) * n + bx + x];
+			dct8_forward(c, blk, coef);
+			for (v = 0; v < 8; v++)
+				for (u = 0; u < 8; u++)
+					if (u >= 6 || v >= 6)
+						coef[v][u] = 0.0;
+			dct8_inverse(c, coef, blk);
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					p[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
 		}
 }
 

@@ -83,11 +83,10 @@
  * hide).  The cost: a JPEG enlarged by exactly 8/7, 4/3 or 8/5 with its
  * grid aligned (896, 768, 640 to 1024), or a map that reads as blocky
  * without being a JPEG, is not found enlarged by the DCT (the blur part
- * still reads it).  The blockiness (deblock.h)
- * of whole maps: the JPEG originals 1.29 (the Lee tangent map) and 1.40
- * (Map-COL), the PNG and TGA ones 0.88 to 1.04 (docs/measurements.md;
- * crops spread much wider, 0 to 5.7, where flat paint leaves few steps to
- * compare).
+ * still reads it).  The blockiness (deblock.h) of whole maps: the JPEG
+ * originals 1.29 (the Lee tangent map) and 1.40 (Map-COL), the PNG and
+ * TGA ones 0.88 to 1.04 (docs/measurements.md; crops spread much wider,
+ * 0 to 5.7, where flat paint leaves few steps to compare).
  */
 #define GRID_BLOCK 8
 #define GRID_FIRST_ZEROED 5

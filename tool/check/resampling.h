@@ -75,7 +75,7 @@ void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
  * Detects from the collected rows, and from repeats in planes[0] over the
  * masked texels (mask NULL: all).  blockiness: the map's (deblock.h); a
  * map blocky enough to carry a JPEG grid takes no source at the grid
- * harmonics n u / 8 that no factor of the issue has (u = 1, 3, 5, 6, 7;
+ * harmonics n u / 8 of the coefficients a quantiser zeroes (u = 5, 6, 7;
  * resampling.c, GRID_MIN_BLOCKINESS).  Fails only out of memory.
  */
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
@@ -86,17 +86,18 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 void resampling_take(struct resampling_axis *a, int i, int n);
 
 /*
- * Where the map shows the signature it was found with, tile by tile (tile
- * x tile texels, 16 <= tile <= 256, nx * ny from the top left): out[t] is 1 when tile t shows
- * it along axis 'a' (0: u, 1: v), 0 when it does not, -1 when it has too
- * few masked lines to tell (interpolation: lines that are not flat), or
- * (interpolation) its lines are alike, as across a straight edge, with no
- * stopband above f0, or are one profile (every line the same up to
- * scale: one line's stopband is its own softness).  Interpolation: the mirror pairs about the
- * source Nyquist f0 = source / (2 n) keep one phase over the tile (the
- * windowed spectrum obeys Y(f0 + d) Y(f0 - d) = e^(i phi) |Y(f0 - d)|^2
- * with phi fixed by where the source grid falls); replication: the tile
- * repeats texels as often as the map does.  Fails only out of memory.
+ * Where the map shows the signature it was found with, tile by tile
+ * (tile x tile texels, 16 <= tile <= 256, nx * ny from the top left):
+ * out[t] is 1 when tile t shows it along axis 'a' (0: u, 1: v), 0 when it
+ * does not, -1 when it has too few masked lines to tell (interpolation:
+ * lines that are not flat), or (interpolation) its lines are alike, as
+ * across a straight edge, with no stopband above f0, or are one profile
+ * (every line the same up to scale: one line's stopband is its own
+ * softness).  Interpolation: the mirror pairs about the source Nyquist
+ * f0 = source / (2 n) keep one phase over the tile (the windowed spectrum
+ * obeys Y(f0 + d) Y(f0 - d) = e^(i phi) |Y(f0 - d)|^2 with phi fixed by
+ * where the source grid falls); replication: the tile repeats texels as
+ * often as the map does.  Fails only out of memory.
  */
 int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 		     const struct resampling_axis *axis, int a, int tile, int nx, int ny,
