@@ -459,6 +459,57 @@ static double reading(const float *p, int w, double sigma)
 }
 
 /*
+ * An enlarged layer under crisp detail of its own reads by its bands, not
+ * as the layer's enlargement (measure_sharpness.c, bands_agree: the bands
+ * may not read the axis more than CONFIRM_MAX_SHARPER times m / n).
+ * Uniform noise of 64 rows enlarged 4x along v with Catmull-Rom and
+ * Lanczos-3, in float: alone it reads 0.25, enlarged (the rule must not
+ * hide a clean enlargement); with uniform noise of 0.15 of its amplitude
+ * added at full resolution the tiles still show the layer's mirror
+ * (without the rule: 0.250, enlarged), but the bands read 0.845 and 0.749
+ * (measured), the top octaves filled by the crisp noise.  Asked: not
+ * enlarged and at least 0.65 (the face limit, between 0.25 and what the
+ * bands read).
+ */
+static void crisp_detail_on_an_enlarged_layer(void)
+{
+	static const char *const fs[] = { "catmull-rom", "lanczos3" };
+	static const double shares[] = { 0.0, 0.15 };
+	struct error err = ERROR_INIT;
+	struct image small = { 0 }, up = { 0 };
+	struct sharpness_result r;
+	int f, k, m = CROP / 4;
+	size_t i;
+
+	CHECK_OK(image_alloc(&small, CROP, m, 1, &err), &err);
+	for (i = 0; i < (size_t)CROP * m; i++)
+		small.data[i] = noise_at((uint32_t)i);
+	for (f = 0; f < 2; f++) {
+		CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
+		for (k = 0; k < 2; k++) {
+			float *p = malloc((size_t)CROP * CROP * sizeof(float));
+
+			for (i = 0; i < (size_t)CROP * CROP; i++)
+				p[i] = up.data[i] + (float)shares[k] * (noise_at((uint32_t)(i + 99991u)) - 0.5f);
+			CHECK_OK(measure_sharpness(p, CROP, CROP, NULL, &r, &err), &err);
+			printf("  %s 4x along v, crisp noise %.2f of it on top: v %.3f%s (bands %.3f)\n",
+			       fs[f], shares[k], r.effective_resolution_uv[1],
+			       r.axis[1].resampled ? ", enlarged" : "", r.axis[1].blur_resolution);
+			if (k == 0) {
+				CHECK(r.axis[1].resampled);
+				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+			} else {
+				CHECK(!r.axis[1].resampled);
+				CHECK(r.effective_resolution_uv[1] >= MIN_RESOLUTION);
+			}
+			free(p);
+		}
+		image_release(&up);
+	}
+	image_release(&small);
+}
+
+/*
  * A map enlarged along v only reads along u what its source reads: the
  * blur part along u is read on the rows taken from the source
  * (measure_sharpness.c, blur_decimated), not on the enlarged map's octaves
@@ -945,8 +996,12 @@ static void water_bottle_1024_original(void)
  * u read 0.205, "enlarged from 105", from 4 of 6 judged tiles, three of
  * them at the map's right border where every row is one soft profile
  * (resampling.c, TILE_ONE_PROFILE).  u must read at least 0.9 and not be
- * found enlarged (the bench's originals sweep).  Its v (0.324, a false
- * source of 166 in 5 of 8 tiles) is still open (docs/measurements.md).
+ * found enlarged (the bench's originals sweep).  Its v read 0.324, a false
+ * source of 166 in 5 of 8 tiles across two lines of anti-aliased label
+ * text on flat grey, while its bands read v 0.873, 2.69 times 166 / 512
+ * (measure_sharpness.c, bands_agree): v must not be found enlarged either,
+ * and the crop must not be flagged as a face map (at least 0.65; it reads
+ * 0.873 and 0.941).
  */
 static void water_bottle_512_border(void)
 {
@@ -958,8 +1013,9 @@ static void water_bottle_512_border(void)
 	if (!measure_stored(&crop, 0, &r)) {
 		printf("  WaterBottle 512 crop at (1536, 0): u %.3f, v %.3f\n", r.effective_resolution_uv[0],
 		       r.effective_resolution_uv[1]);
-		CHECK(!r.axis[0].resampled);
+		CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
 		CHECK(r.effective_resolution_uv[0] >= 0.9);
+		CHECK(r.effective_resolution >= MIN_RESOLUTION);
 	}
 	image_release(&crop);
 }
@@ -1030,6 +1086,7 @@ int main(int argc, char **argv)
 			T(water_bottle_1024_original),
 			T(water_bottle_512_border),
 			T(map_col_jpeg_grid),
+			T(crisp_detail_on_an_enlarged_layer),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

@@ -207,6 +207,30 @@ cleanup:
 #define CONFIRM_TILE 64
 #define CONFIRM_SHARE 0.45
 
+/*
+ * Nor may the bands call the axis far sharper than the source.  An axis
+ * enlarged from m of n texels holds nothing above the source's Nyquist, m /
+ * (2 n) cycles per texel, but the interpolation kernel's images of the
+ * source spectrum, so above about 2x its top octave is nearly empty and the
+ * bands read near m / n.  Measured (docs/measurements.md, "False sources on
+ * originals (issue 9.1)"): every enlargement the bench's 256 and 1024
+ * crops and the unit tests confirm reads at most 1.95 m / n (triangle 2x,
+ * 0.973 for 0.5; 4x at most 1.90); the WaterBottle's 512 crop at (1536, 0),
+ * an original whose v took a false 166 of 512 from tiles of anti-aliased
+ * label text on flat grey (a few strokes whose columns share their edges,
+ * coherent by their shape), reads 0.873, 2.69 times 166 / 512.  The limit
+ * sits at their geometric middle.  It cannot act at m / n >= 1 /
+ * CONFIRM_MAX_SHARPER (the bands read at most 1): only sources under
+ * 0.43 n.
+ */
+#define CONFIRM_MAX_SHARPER 2.3
+
+/* The bands agree with an enlargement to 'resolution' (m / n) along the axis. */
+static int bands_agree(double blur, double resolution)
+{
+	return blur >= 0.5 * resolution && blur <= CONFIRM_MAX_SHARPER * resolution;
+}
+
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
 			   struct error *err)
@@ -235,7 +259,7 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			judged += s[t] >= 0;
 			yes += s[t] > 0;
 		}
-		if (judged > 0 && yes >= CONFIRM_SHARE * judged && blur >= 0.5 * ax->resolution)
+		if (judged > 0 && yes >= CONFIRM_SHARE * judged && bands_agree(blur, ax->resolution))
 			break;
 	}
 	free(shows);
