@@ -190,7 +190,7 @@ cleanup:
  * keep their phase (resampling_tiles) over CONFIRM_SHARE of the tiles that
  * can be judged, and the band energies must not call the axis far softer
  * (they read at least half of m / n; an enlargement's bands read about m /
- * n or more).  Crisp edges on flat paint flip DCT signs about some indices
+ * n or more) nor far sharper (bands_agree, below).  Crisp edges on flat paint flip DCT signs about some indices
  * over the whole map (a step is consistent with many source grids) but
  * leave few phase-locked pairs in the tiles between them; a sharp map that
  * holds an enlarged layer under its own fine detail (a sum of octaves of
@@ -214,7 +214,7 @@ cleanup:
  * source spectrum, so above about 2x its top octave is nearly empty and the
  * bands read near m / n.  Measured (docs/measurements.md, "False sources on
  * originals (issue 9.1)"): every enlargement the bench's 256 and 1024
- * crops and the unit tests confirm reads at most 1.95 m / n (triangle 2x,
+ * crops and the unit tests confirm reads at most 1.95 m / n (a 2x one,
  * 0.973 for 0.5; 4x at most 1.90); the WaterBottle's 512 crop at (1536, 0),
  * an original whose v took a false 166 of 512 from tiles of anti-aliased
  * label text on flat grey (a few strokes whose columns share their edges,
