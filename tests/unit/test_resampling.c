@@ -201,8 +201,55 @@ static void jpeg_grid_harmonics_are_not_sources(void)
 	}
 }
 
+/*
+ * The grid's own test (resampling.c, GRID_QUIET, GRID_MIN_QUIET_EXCESS):
+ * the same coded noise under smooth shading, 4 (sin(2 pi x / 64) + sin(2
+ * pi y / 64)) added after the coding, whose steps at every texel dilute
+ * the block edges' (blockiness 1.14, under GRID_MIN_BLOCKINESS, as the Lee
+ * tangent map's 512 crops at 0.80 and 0.83), read 0.750 enlarged along
+ * both axes without the test; the shading leaves an 8-texel segment on the
+ * grid quiet at coefficients 6 and 7 and one across a block edge not, so
+ * the test finds the grid and neither axis is enlarged.  The 2x
+ * enlargement under the same coding and shading keeps its source at u = 4
+ * (0.5 within half a texel).
+ */
+static void jpeg_grid_under_smooth_shading(void)
+{
+	int n = 256, k, i;
+
+	for (k = 0; k < 2; k++) {
+		int m = k == 0 ? n : n / 2;
+		float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
+		struct sharpness_result r;
+		struct error err = ERROR_INIT;
+
+		for (i = 0; i < m * m; i++)
+			src[i] = (float)(0.25 + 0.5 * unit_hash(21, (uint32_t)i));
+		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
+		block_lowpassed(p, n);
+		for (i = 0; i < n * n; i++)
+			p[i] += (float)(4.0 * (sin(2.0 * 3.14159265358979323846 * (i % n) / 64.0) + sin(2.0 * 3.14159265358979323846 * (i / n) / 64.0)));
+		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
+		printf("  %s under shading: blockiness %.2f, u %.3f%s, v %.3f%s\n", k == 0 ? "original" : "2x",
+		       r.blockiness,
+		       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+		       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+		CHECK(r.blockiness < 1.2);
+		if (k == 0) {
+			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+		} else {
+			CHECK(r.axis[0].resampled && r.axis[1].resampled);
+			CHECK_NEAR(r.effective_resolution_uv[0], (double)m / n, 0.5 / n);
+			CHECK_NEAR(r.effective_resolution_uv[1], (double)m / n, 0.5 / n);
+		}
+		free(src);
+		free(p);
+	}
+}
+
 TEST_MAIN("resampling",
 	  T(replication_beside_flat_paint),
 	  T(flat_paint_is_not_replication),
 	  T(one_profile_says_nothing),
-	  T(jpeg_grid_harmonics_are_not_sources))
+	  T(jpeg_grid_harmonics_are_not_sources),
+	  T(jpeg_grid_under_smooth_shading))

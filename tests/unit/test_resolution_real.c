@@ -1052,6 +1052,39 @@ static void map_col_jpeg_grid(void)
 	}
 }
 
+/*
+ * The Lee tangent map's 512 crops at (512, 0) and (512, 256), 8-aligned
+ * with the JPEG's grid, read as a normal map: v was found enlarged from
+ * 382 and 384 of 512 (0.746, 0.750; the grid harmonic 512 * 6 / 8), their
+ * blockiness 0.80 and 0.83 being under GRID_MIN_BLOCKINESS.  The grid's
+ * own test (resampling.c, GRID_MIN_QUIET_EXCESS: 0.30 and 0.24 of
+ * segments quieter on the grid than off it, for at most 0.025 on the PNG
+ * and TGA originals) leaves the harmonics out, within GRID_REACH 2:
+ * neither axis is found enlarged, and the crops are not flagged (at least
+ * 0.65; they read 1.000).
+ */
+static void tangent_map_jpeg_grid(void)
+{
+	static const int at[2][2] = { { 512, 0 }, { 512, 256 } };
+	int i;
+
+	for (i = 0; i < 2; i++) {
+		struct image crop = { 0 };
+		struct sharpness_result r;
+
+		if (!crop_sized("lee-perry-smith-head/original/Infinite-Level_02_Tangent_SmoothUV.jpg", at[i][0],
+				at[i][1], 512, &crop))
+			TEST_SKIP("no Lee Perry-Smith tangent map in %s", test_data_dir());
+		if (!measure_stored(&crop, 1, &r)) {
+			printf("  tangent map 512 crop at (%d, %d): blockiness %.2f, u %.3f, v %.3f\n", at[i][0],
+			       at[i][1], r.blockiness, r.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
+			CHECK(r.effective_resolution >= MIN_RESOLUTION);
+		}
+		image_release(&crop);
+	}
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1087,6 +1120,7 @@ int main(int argc, char **argv)
 			T(water_bottle_512_border),
 			T(map_col_jpeg_grid),
 			T(crisp_detail_on_an_enlarged_layer),
+			T(tangent_map_jpeg_grid),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

@@ -91,7 +91,32 @@
 #define GRID_BLOCK 8
 #define GRID_FIRST_ZEROED 5
 #define GRID_MIN_BLOCKINESS 1.2
-#define GRID_REACH 1
+#define GRID_REACH 2
+/*
+ * The grid's own test, for a map whose blockiness is under
+ * GRID_MIN_BLOCKINESS (a crop of smooth or flat areas steps little at its
+ * block edges: the Lee tangent map's 512 crops at (512, 0) and (512, 256)
+ * read 0.80 and 0.83, their v found enlarged from the grid harmonic 384 of
+ * 512).  The quantiser leaves the blocks it zeroed coefficients 6 and 7 of
+ * quiet there on the grid and not off it: an 8-texel segment on the grid
+ * holds only cosines u <= 5, one straddling a block edge (shifted by 4)
+ * holds the edge's step.  So the share of segments whose coefficients 6
+ * and 7 hold at most GRID_QUIET of their AC energy is counted along both
+ * axes on the grid and shifted by half a block; a map never coded so has
+ * the same share both ways.  Measured (docs/measurements.md, "False
+ * sources on originals (issue 9.1)") on plane 0 as check reads it (linear
+ * luminance; a normal map's x / z) for every crop of the originals' sweep
+ * (tests/bench/resolution.c), the excess per axis: Map-COL 0.13 to 0.48,
+ * the tangent map 0.08 to 0.38, the PNG and TGA originals -0.006 to 0.025;
+ * both axes together, the tangent map's two crops 0.30 and 0.24.  At
+ * GRID_QUIET 0.001 the JPEGs' lowest was 0.013, at 0.03 0.088.  It is
+ * asked only when a candidate lies at a grid harmonic, so a map whose
+ * candidates lie elsewhere costs nothing.  GRID_REACH is 2 since the crop
+ * at (512, 0) confirmed 382, two off 384 (at 1, 4 of 19 tangent map
+ * crops were left under 0.9 and one found enlarged; at 2, 3 and none).
+ */
+#define GRID_QUIET 0.01
+#define GRID_MIN_QUIET_EXCESS 0.05
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
@@ -523,10 +548,90 @@ cleanup:
 	return ret;
 }
 
+/* -- the JPEG grid ---------------------------------------------------- */
+
+/*
+ * The share of 8-texel segments of plane0, along u and v over the masked
+ * texels, quiet at coefficients 6 and 7 (GRID_QUIET) when they start on
+ * the 8-texel grid, less the same share for segments shifted by 4; counts
+ * are integers summed over rows, so any thread count gives the same.
+ */
+static double grid_quiet_excess(const struct plane_src *p, const uint8_t *mask)
+{
+	double basis[2][GRID_BLOCK];
+	long long quiet[2] = { 0, 0 }, count[2] = { 0, 0 };
+	int a, i, u;
+
+	/* the DCT-II basis u = 6, 7, unnormalised: its scale is one for both ratios below */
+	for (u = 0; u < 2; u++)
+		for (i = 0; i < GRID_BLOCK; i++)
+			basis[u][i] = cos(PI * (2 * i + 1) * (u + GRID_BLOCK - 2) / (2.0 * GRID_BLOCK));
+	for (a = 0; a < 2; a++) {
+		int n = a ? p->h : p->w, m = a ? p->w : p->h, j;
+		long long q0 = 0, q1 = 0, c0 = 0, c1 = 0;
+
+		#pragma omp parallel for schedule(static) reduction(+:q0, q1, c0, c1) \
+			if ((size_t)p->w * (size_t)p->h >= PLANE_PARALLEL_TEXELS)
+		for (j = 0; j < m; j++) {
+			int k, off;
+
+			for (k = GRID_BLOCK / 2; k + GRID_BLOCK + GRID_BLOCK / 2 <= n; k += GRID_BLOCK)
+				for (off = 0; off < 2; off++) {
+					int start = k - GRID_BLOCK / 2 + off * GRID_BLOCK / 2, full = 1, ii;
+					double v[GRID_BLOCK], mean = 0.0, ac = 0.0, c6 = 0.0, c7 = 0.0;
+
+					for (ii = 0; ii < GRID_BLOCK && full; ii++) {
+						int x = a ? j : start + ii, y = a ? start + ii : j;
+
+						full = !mask || mask[(size_t)y * (size_t)p->w + (size_t)x];
+						v[ii] = plane_src_at(p, x, y);
+						mean += v[ii] / GRID_BLOCK;
+					}
+					if (!full)
+						continue;
+					for (ii = 0; ii < GRID_BLOCK; ii++) {
+						ac += (v[ii] - mean) * (v[ii] - mean);
+						c6 += basis[0][ii] * v[ii];
+						c7 += basis[1][ii] * v[ii];
+					}
+					if (!(ac > 0.0))
+						continue;	/* a flat segment says nothing */
+					/* orthonormal: C_u = c_u / 2, and the AC energy is sum C_u^2 (Parseval) */
+					if (off) {
+						c1++;
+						q1 += 0.25 * (c6 * c6 + c7 * c7) <= GRID_QUIET * ac;
+					} else {
+						c0++;
+						q0 += 0.25 * (c6 * c6 + c7 * c7) <= GRID_QUIET * ac;
+					}
+				}
+		}
+		quiet[0] += q0;
+		quiet[1] += q1;
+		count[0] += c0;
+		count[1] += c1;
+	}
+	if (count[0] == 0 || count[1] == 0)
+		return 0.0;
+	return (double)quiet[0] / (double)count[0] - (double)quiet[1] / (double)count[1];
+}
+
 /* -- both --------------------------------------------------------------- */
 
-/* Along an axis of n texels; the bands are g lines each of 'lines' in all. */
-static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplanes, int grid,
+/* The JPEG grid rule's state: on, off, or not yet asked (grid_quiet_excess). */
+struct grid_state {
+	int on;			/* 1, 0, or -1: blockiness under the gate, not yet tested */
+	const struct plane_src *plane0;
+	const uint8_t *mask;
+};
+
+/*
+ * Along an axis of n texels; the bands are g lines each of 'lines' in all.
+ * A candidate at a grid harmonic of a map not blocky enough asks the grid
+ * test once (for both axes) and, when the map carries the grid, the axis
+ * is picked again without the harmonics.
+ */
+static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplanes, struct grid_state *grid,
 		       struct resampling_axis *a, struct error *err)
 {
 	long long *inv = calloc((size_t)n, sizeof(long long)), *pairs = calloc((size_t)n, sizeof(long long));
@@ -540,7 +645,21 @@ static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplane
 		if (add_votes(bands + (size_t)p * (size_t)nb * (size_t)n, nb, n, g, lines - (nb - 1) * g,
 			      inv, pairs, err))
 			goto cleanup;
-	pick(inv, pairs, n, grid, a);
+	pick(inv, pairs, n, grid->on > 0, a);
+	if (grid->on < 0) {
+		int i, harmonic = 0;
+
+		for (i = 0; i < a->ncand; i++)
+			harmonic |= grid_harmonic(a->cand[i], n);
+		if (harmonic) {
+			grid->on = grid_quiet_excess(grid->plane0, grid->mask) >= GRID_MIN_QUIET_EXCESS;
+			if (grid->on) {
+				memset(a, 0, sizeof(*a));
+				a->resolution = 1.0;
+				pick(inv, pairs, n, 1, a);
+			}
+		}
+	}
 	ret = 0;
 cleanup:
 	free(inv);
@@ -552,17 +671,17 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 		      const uint8_t *mask, double blockiness, struct resampling_result *out,
 		      struct error *err)
 {
-	int grid = blockiness >= GRID_MIN_BLOCKINESS;
+	struct grid_state grid = { blockiness >= GRID_MIN_BLOCKINESS ? 1 : -1, plane0, mask };
 
 	memset(out, 0, sizeof(*out));
 	out->u.resolution = out->v.resolution = 1.0;
 	if (count_repeats(plane0, mask, out, err))
 		return -1;
 	if (!out->u.detected &&
-	    detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, grid, &out->u, err))
+	    detect_axis(c->rows, c->sv, c->w, c->gv, c->h, c->nplanes, &grid, &out->u, err))
 		return -1;
 	if (!out->v.detected &&
-	    detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, grid, &out->v, err))
+	    detect_axis(c->cols, c->su, c->h, c->gu, c->w, c->nplanes, &grid, &out->v, err))
 		return -1;
 	return 0;
 }

@@ -74,9 +74,12 @@ void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
 /*
  * Detects from the collected rows, and from repeats in planes[0] over the
  * masked texels (mask NULL: all).  blockiness: the map's (deblock.h); a
- * map blocky enough to carry a JPEG grid takes no source at the grid
- * harmonics n u / 8 of the coefficients a quantiser zeroes (u = 5, 6, 7;
- * resampling.c, GRID_MIN_BLOCKINESS).  Fails only out of memory.
+ * map blocky enough to carry a JPEG grid, or one whose 8-texel segments
+ * are quieter at coefficients 6 and 7 on the grid than off it (asked only
+ * of a candidate at a harmonic), takes no source at the grid harmonics
+ * n u / 8 of the coefficients a quantiser zeroes (u = 5, 6, 7;
+ * resampling.c, GRID_MIN_BLOCKINESS, GRID_MIN_QUIET_EXCESS).  Fails only
+ * out of memory.
  */
 int resampling_detect(struct resampling_collect *c, const struct plane_src *plane0,
 		      const uint8_t *mask, double blockiness, struct resampling_result *out,
