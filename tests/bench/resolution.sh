@@ -5,7 +5,7 @@
 # (each map cropped to min(CROP, its size): the 256 and 512 maps whole;
 # 512 under BENCH_QUICK); the originals sweep (crops of 256, 512, 1024 of
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
-# both axes); then three 2048 maps as check reads them (an original, a
+# both axes), and the same of the normal map apart; then three 2048 maps as check reads them (an original, a
 # v-only and a both-axes enlargement) with the sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
@@ -41,6 +41,15 @@ t1=$(date +%s)
 bench_log "resolution: the originals sweep"
 # shellcheck disable=SC2086
 "$BIN" sweep $colour >"$BENCH_SECTION_WORK/sweep.md"
+# the normal maps apart, so the colour maps' count stays comparable: the
+# JPEG grid's own test (resampling.c, GRID_MIN_QUIET_EXCESS) is for the
+# tangent map's crops whose blockiness is under the gate
+normal=
+for m in $args; do
+	[ "${m%:normal}" = "$m" ] || normal="$normal $m"
+done
+# shellcheck disable=SC2086
+"$BIN" sweep $normal >"$BENCH_SECTION_WORK/sweep_normal.md"
 
 # Full size, as check reads it: the WaterBottle's 2048 base colour as it
 # is, enlarged 2x along v only, and Map-COL enlarged 2x in both axes, named
@@ -94,6 +103,9 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo
 	echo "The originals as they are (\`build/bench/resolution sweep\` on the colour maps):"
 	cat "$BENCH_SECTION_WORK/sweep.md"
+	echo
+	echo "The same for the normal map (\`build/bench/resolution sweep MAP:normal\`):"
+	cat "$BENCH_SECTION_WORK/sweep_normal.md"
 	echo
 	echo "Full size (\`lightable check -v --no-cache\`; the sharpness measure's CPU: check"
 	echo "minus check with sharpness off, medians of $REPEAT runs in turns, load $(cut -d' ' -f1-3 /proc/loadavg)):"
