@@ -34,6 +34,7 @@ printf '[asset]\nmesh = missing.obj\n[material m]\n' >lostmesh.asset
 printf '[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\nsize = 2\n[ambient]\ncolor = 1 1 1\nintensity = 1\n' >key.rig
 printf '[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\nangular_diameter = 95\n[ambient]\ncolor = 1 1 1\nintensity = 1\n' >disc.rig
 printf '[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 4\n' >short.rig
+printf '[sun]\ndirection = 0 1 0\ncolor = 1 1 1\nintensity = 0\n[ambient]\ncolor = 0 0 0\nintensity = 1\n' >dark.rig
 echo 'not a directory' >afile
 
 # The existing output every case must leave alone (lib.sh's refuse); a bare
@@ -59,6 +60,7 @@ refuse "maps on a mesh without UVs" "'nouv.obj' has no UVs" 3 nouv.obj $OUT
 refuse "unknown rig key: file and line" "key.rig:5: unknown key 'size'" 3 good.obj $OUT --rig key.rig
 refuse "rig sun disc of 95 degrees" "disc.rig:5:" 3 good.obj $OUT --rig disc.rig
 refuse "rig without ambient" "short.rig" 3 good.obj $OUT --rig short.rig
+refuse "rig that gives no light" "dark.rig: the rig gives no light" 3 good.obj $OUT --rig dark.rig
 refuse "missing rig" "'missing.rig'" 3 good.obj $OUT --rig missing.rig
 refuse "--size 0x0" "--size" 2 good.obj $OUT --size 0x0
 refuse "--size 8" "--size" 2 good.obj $OUT --size 8

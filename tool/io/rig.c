@@ -98,6 +98,15 @@ int rig_load(const char *path, struct rig *r, struct error *err)
 	for (i = 0; i < 5; i++)
 		if (!(c.seen & (1 << i)))
 			return error_set(err, ERR_FORMAT, "%s: missing %s", path, what[i]);
+	/*
+	 * A rig whose lights are all black lights nothing: every render under
+	 * it is black and there is nothing to meter the exposure on, so it is
+	 * refused rather than answered with a black picture and success.
+	 */
+	if (!(rig_incident_luminance(r) > 0))
+		return error_set(err, ERR_FORMAT,
+				 "%s: the rig gives no light (the [sun] and [ambient] colour times intensity "
+				 "are both black)", path);
 	return 0;
 }
 

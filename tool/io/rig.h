@@ -18,6 +18,7 @@
  * color * intensity from a uniform sky.  Every key but angular_diameter
  * is required; the disc changes only the shadows (visibility is the
  * fraction of the disc a point sees), not N.L, taken at the disc's centre.
+ * A rig whose sun and ambient are both black is refused: it lights nothing.
  */
 #ifndef LT_RIG_H
 #define LT_RIG_H
