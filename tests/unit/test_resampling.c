@@ -213,6 +213,8 @@ static void jpeg_grid_harmonics_are_not_sources(void)
  * enlargement under the same coding and shading keeps its source at u = 4
  * (0.5 within half a texel).
  */
+#define PI 3.14159265358979323846
+
 static void jpeg_grid_under_smooth_shading(void)
 {
 	int n = 256, k, i;
@@ -228,7 +230,7 @@ static void jpeg_grid_under_smooth_shading(void)
 		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
 		block_lowpassed(p, n);
 		for (i = 0; i < n * n; i++)
-			p[i] += (float)(4.0 * (sin(2.0 * 3.14159265358979323846 * (i % n) / 64.0) + sin(2.0 * 3.14159265358979323846 * (i / n) / 64.0)));
+			p[i] += (float)(4.0 * (sin(2.0 * PI * (i % n) / 64.0) + sin(2.0 * PI * (i / n) / 64.0)));
 		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
 		printf("  %s under shading: blockiness %.2f, u %.3f%s, v %.3f%s\n", k == 0 ? "original" : "2x",
 		       r.blockiness,

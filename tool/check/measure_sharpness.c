@@ -190,8 +190,9 @@ cleanup:
  * keep their phase (resampling_tiles) over CONFIRM_SHARE of the tiles that
  * can be judged, and the band energies must not call the axis far softer
  * (they read at least half of m / n; an enlargement's bands read about m /
- * n or more) nor far sharper (bands_agree, below).  Crisp edges on flat paint flip DCT signs about some indices
- * over the whole map (a step is consistent with many source grids) but
+ * n or more) nor far sharper (bands_agree, below).  Crisp edges on flat
+ * paint flip DCT signs about some indices over the whole map (a step is
+ * consistent with many source grids) but
  * leave few phase-locked pairs in the tiles between them; a sharp map that
  * holds an enlarged layer under its own fine detail (a sum of octaves of
  * noise) has the mirror too, but the detail on top breaks the phase.

@@ -94,10 +94,10 @@
 #define GRID_REACH 2
 /*
  * The grid's own test, for a map whose blockiness is under
- * GRID_MIN_BLOCKINESS (a crop of smooth or flat areas steps little at its
- * block edges: the Lee tangent map's 512 crops at (512, 0) and (512, 256)
- * read 0.80 and 0.83, their v found enlarged from the grid harmonic 384 of
- * 512).  The quantiser leaves the blocks it zeroed coefficients 6 and 7 of
+ * GRID_MIN_BLOCKINESS (large smooth slopes step at every texel and dilute
+ * the block edges' steps: the Lee tangent map's 512 crops at (512, 0) and
+ * (512, 256) read 0.80 and 0.83, their v found enlarged from the grid
+ * harmonic 384 of 512).  The quantiser leaves the blocks it zeroed coefficients 6 and 7 of
  * quiet there on the grid and not off it: an 8-texel segment on the grid
  * holds only cosines u <= 5, one straddling a block edge (shifted by 4)
  * holds the edge's step.  So the share of segments whose coefficients 6
