@@ -207,6 +207,46 @@ cleanup:
 #define CONFIRM_TILE 64
 #define CONFIRM_SHARE 0.45
 
+/*
+ * Small enlargements by the non-interpolating kernels (issue 9.1).  The
+ * tiles judge the mirror pairs next to the source Nyquist f0, where the
+ * enlargement holds the source's own top band: after a reduction and
+ * Mitchell's (B = C = 1/3; Mitchell & Netravali, "Reconstruction filters
+ * in computer graphics", SIGGRAPH 1988) response there, 0.38 of the
+ * passband (its Fourier transform at half a cycle per source texel,
+ * integrated from the kernel), the pairs sit near the 8-bit rounding's
+ * noise, and a tile's phase coherence, about signal / (signal + noise),
+ * falls under TILE_MIN_COHERENCE in most tiles.  It is worst at small
+ * factors: the source's band at f0 spreads over a map band 1 / k as wide
+ * (k the factor), so the pairs stand the least above the noise at 1.25x.
+ * Measured (docs/measurements.md, "1.25x by the non-interpolating
+ * kernels"): the Lee tangent map's 1024 crop enlarged 1.25x by Mitchell
+ * and Blackman-Harris has its source 819 as the DCT's one candidate
+ * (shares 0.31 to 0.46, neighbours under 0.1) but confirms in 20 to 32%
+ * of the tiles, and the blur part reads the kernel's passband droop as
+ * lost detail (u 0.685 and 0.717 for 0.800).  So a candidate of a small
+ * enlargement (source at least WEAK_MIN_SOURCE of the axis: factors up
+ * to 1.43; from 1.5x the tiles confirm the true sources of the bench) that
+ * the tiles do not confirm is still taken when it shows in at least
+ * WEAK_TILE_SHARE of them and the blur part, an independent reading,
+ * agrees: at most m / n (the axis has no detail above the source's
+ * Nyquist) and at least WEAK_DROOP of it (the droop: Mitchell and
+ * Blackman-Harris read 0.86 and 0.90 of Lanczos-3's 0.794 on that crop).
+ * The rule never reads an axis lower than its blur part does, so it flags
+ * no map; an original's crisp axis reads more than any candidate's m /
+ * n, and a soft crop's false mirrors show in no tile (the WaterBottle's
+ * 512 crop at (1536, 1536): 454 of 512, 0 tiles, blur 0.818).
+ */
+#define WEAK_MIN_SOURCE 0.7
+#define WEAK_TILE_SHARE 0.15
+#define WEAK_DROOP 0.85
+
+static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double blur, int yes, int judged)
+{
+	return ax->source >= WEAK_MIN_SOURCE * n && judged > 0 && yes >= WEAK_TILE_SHARE * judged &&
+	       blur <= ax->resolution && blur >= WEAK_DROOP * ax->resolution;
+}
+
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
 			   struct error *err)
@@ -214,7 +254,8 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
 	int nx = (plane0->w + tw - 1) / tw, ny = (plane0->h + th - 1) / th;
 	signed char *shows;
-	int t, i, judged, yes;
+	int t, i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
+	int n = a ? plane0->h : plane0->w;
 
 	if (!ax->detected || ax->nearest)
 		return 0;
@@ -226,19 +267,28 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 		free(shows);
 		return -1;
 	}
-	/* the first candidate that shows locally is the source (resampling_take) */
 	for (i = 0; i < ax->ncand; i++) {
 		const signed char *s = shows + (size_t)i * (size_t)nx * (size_t)ny;
 
-		resampling_take(ax, i, a ? plane0->h : plane0->w);
-		for (t = 0, judged = 0, yes = 0; t < nx * ny; t++) {
-			judged += s[t] >= 0;
-			yes += s[t] > 0;
+		for (t = 0, judged[i] = 0, yes[i] = 0; t < nx * ny; t++) {
+			judged[i] += s[t] >= 0;
+			yes[i] += s[t] > 0;
 		}
-		if (judged > 0 && yes >= CONFIRM_SHARE * judged && blur >= 0.5 * ax->resolution)
-			break;
 	}
 	free(shows);
+	/* the first candidate that shows locally is the source (resampling_take) */
+	for (i = 0; i < ax->ncand; i++) {
+		resampling_take(ax, i, n);
+		if (judged[i] > 0 && yes[i] >= CONFIRM_SHARE * judged[i] && blur >= 0.5 * ax->resolution)
+			break;
+	}
+	/* none: the first small enlargement that its bands agree with */
+	if (i == ax->ncand)
+		for (i = 0; i < ax->ncand; i++) {
+			resampling_take(ax, i, n);
+			if (weak_mirror_agrees(ax, n, blur, yes[i], judged[i]))
+				break;
+		}
 	if (i == ax->ncand) {
 		ax->detected = 0;
 		ax->resolution = 1.0;
