@@ -996,6 +996,49 @@ static void map_col_jpeg_grid(void)
 	}
 }
 
+/*
+ * The Lee tangent map (1024, a JPEG) reduced to 819 with Lanczos-3 and
+ * enlarged back 1.25x by the two non-interpolating kernels, Mitchell and
+ * Blackman-Harris, read u 0.685 and 0.717 for 0.800 (the bench's only
+ * misses on it at 1024): the DCT's one candidate on each axis is 819
+ * (shares 0.31 to 0.60), but the tiles confirm it in 20 to 45% of them,
+ * the kernels' weak mirror pairs at the source Nyquist next to the 8-bit
+ * rounding, and the blur part reads their passband droop as lost detail.
+ * With the small-enlargement rule (measure_sharpness.c,
+ * weak_mirror_agrees) both axes read within the issue's 10% of 819 /
+ * 1024 and one of them is found enlarged from 819.  At 256 and 512 the
+ * crops' tiles confirm (no miss to test there).
+ */
+static void lee_tangent_1024_non_interpolating(void)
+{
+	static const char *const fs[] = { "mitchell", "blackman-harris" };
+	struct image map = { 0 }, small = { 0 }, up = { 0 };
+	struct error err = ERROR_INIT;
+	int n = 1024, m = 819, f;
+
+	if (!crop_sized("lee-perry-smith-head/original/Infinite-Level_02_Tangent_SmoothUV.jpg", 0, 0, n, &map))
+		TEST_SKIP("no Lee Perry-Smith tangent map in %s", test_data_dir());
+	CHECK_OK(image_resize(&map, m, m, "lanczos3", &small, &err), &err);
+	for (f = 0; f < 2; f++) {
+		struct sharpness_result r;
+
+		CHECK_OK(image_resize(&small, n, n, fs[f], &up, &err), &err);
+		to_8bit(&up);
+		if (!measure_stored(&up, 1, &r)) {
+			printf("  Lee tangent map 1024, %s x1.25: u %.3f%s, v %.3f%s\n", fs[f],
+			       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+			       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+			CHECK(within(r.effective_resolution_uv[0], (double)m / n));
+			CHECK(within(r.effective_resolution_uv[1], (double)m / n));
+			CHECK((r.axis[0].resampled && r.axis[0].source == m) ||
+			      (r.axis[1].resampled && r.axis[1].source == m));
+		}
+		image_release(&up);
+	}
+	image_release(&small);
+	image_release(&map);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1030,6 +1073,7 @@ int main(int argc, char **argv)
 			T(water_bottle_1024_original),
 			T(water_bottle_512_border),
 			T(map_col_jpeg_grid),
+			T(lee_tangent_1024_non_interpolating),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

@@ -235,7 +235,12 @@ cleanup:
  * The rule never reads an axis lower than its blur part does, so it flags
  * no map; an original's crisp axis reads more than any candidate's m /
  * n, and a soft crop's false mirrors show in no tile (the WaterBottle's
- * 512 crop at (1536, 1536): 454 of 512, 0 tiles, blur 0.818).
+ * 512 crop at (1536, 1536): 454 of 512, 0 tiles, blur 0.818).  Only on an
+ * axis read on all its lines: across an enlargement the axis's blur part
+ * is read afterwards on the source's lines (blur_decimated), and the blur
+ * on all lines is no reading of it (the WaterBottle's 256 crop, nearest 4x
+ * along v only: u took a false 207 of 256 against 0.740 on all rows, the
+ * source's rows reading 1.000).
  */
 #define WEAK_MIN_SOURCE 0.7
 #define WEAK_TILE_SHARE 0.15
@@ -283,7 +288,7 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			break;
 	}
 	/* none: the first small enlargement that its bands agree with */
-	if (i == ax->ncand)
+	if (i == ax->ncand && !keep)
 		for (i = 0; i < ax->ncand; i++) {
 			resampling_take(ax, i, n);
 			if (weak_mirror_agrees(ax, n, blur, yes[i], judged[i]))
