@@ -6,7 +6,8 @@
 # 512 under BENCH_QUICK); the originals sweep (crops of 256, 512, 1024 of
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
 # both axes); then three 2048 maps as check reads them (an original, a
-# v-only and a both-axes enlargement) with the sharpness measure's CPU.
+# v-only and a both-axes enlargement) and the Lee tangent map enlarged 1.25x
+# by Mitchell, with the sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -56,11 +57,17 @@ cp "$BENCH_ROOT/rules/default.rules" "$W/rules-nosharp/"
 printf '[rule bench-no-sharpness]\nmatch = *\nsharpness.severity = off\n' >"$W/rules-nosharp/zz-bench.rules"
 BOTTLE=$DATA/water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png
 HEAD=$DATA/lee-perry-smith-head/original/Map-COL.jpg
+TANGENT=$DATA/lee-perry-smith-head/original/Infinite-Level_02_Tangent_SmoothUV.jpg
 cp "$BOTTLE" "$W/full/head_bottle_diffuse.png"
 oiiotool "$BOTTLE" --resize 2048x1024 --resize 2048x2048 -o "$W/full/head_bottle_v2_diffuse.png" ||
 	bench_die "oiiotool failed"
 oiiotool "$HEAD" --resize 2048x2048 -o "$W/full/head_col_2x_diffuse.png" || bench_die "oiiotool failed"
-FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse"
+# The Lee tangent map (1024) enlarged 1.25x by Mitchell, a non-interpolating
+# kernel: the small-enlargement rule of measure_sharpness.c
+# (weak_mirror_agrees; docs/measurements.md, issue 9.1) reads it 0.80 / 0.74.
+oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 1024x1024 -d uint8 \
+	-o "$W/full/head_tangent_m125_normal.png" || bench_die "oiiotool failed"
+FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal"
 for m in $FULL; do
 	: >"$W/full/$m.all" && : >"$W/full/$m.off"
 done
@@ -100,6 +107,8 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo
 	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --resize 2048x1024 --resize 2048x2048 -o head_bottle_v2_diffuse.png"
 	echo "    oiiotool Map-COL.jpg --resize 2048x2048 -o head_col_2x_diffuse.png"
+	echo "    oiiotool Infinite-Level_02_Tangent_SmoothUV.jpg --resize:filter=lanczos3 819x819 \\"
+	echo "        --resize:filter=mitchell 1024x1024 -d uint8 -o head_tangent_m125_normal.png"
 	echo
 	echo "| map | reading | sharpness CPU, s |"
 	echo "|---|---|---:|"
