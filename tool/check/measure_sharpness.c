@@ -5,9 +5,11 @@
  * One pass of the band pyramid (band_energy.h) gives the octave energies,
  * along each axis and per tile, and collects the bands of rows and columns
  * the resampling detector (resampling.h) transforms.  Per axis the
- * resampling part answers when it finds an enlargement; otherwise the blur
- * part (below) does.  An axis across one found enlarged is judged on the
- * source's own lines (source_lines): its candidates in tiles of them
+ * resampling part answers when it finds an enlargement (a small one whose
+ * weak mirror the tiles do not confirm, when the blur part agrees with it:
+ * weak_mirror_agrees); otherwise the blur part (below) does.  An axis
+ * across one found enlarged is judged on the source's own lines
+ * (source_lines): its candidates in tiles of them
  * (confirm_across), its blur part on the map decimated to them
  * (blur_decimated; with candidates of its own, the larger of that and
  * across_enlarged), so the copies the enlargement made cannot vote.
@@ -217,16 +219,17 @@ cleanup:
  * integrated from the kernel), the pairs sit near the 8-bit rounding's
  * noise, and a tile's phase coherence, about signal / (signal + noise),
  * falls under TILE_MIN_COHERENCE in most tiles.  It is worst at small
- * factors: the source's band at f0 spreads over a map band 1 / k as wide
- * (k the factor), so the pairs stand the least above the noise at 1.25x.
+ * factors: the source's band near its Nyquist is squeezed into a map band
+ * 1 / k as wide (k the factor), k times denser against the same rounding
+ * noise per bin, so the pairs stand the least above the noise at 1.25x.
  * Measured (docs/measurements.md, "1.25x by the non-interpolating
  * kernels"): the Lee tangent map's 1024 crop enlarged 1.25x by Mitchell
  * and Blackman-Harris has its source 819 as the DCT's one candidate
- * (shares 0.31 to 0.46, neighbours under 0.1) but confirms in 20 to 32%
- * of the tiles, and the blur part reads the kernel's passband droop as
+ * (shares 0.31 to 0.60, its neighbours at most 0.23) but confirms in 20
+ * to 45% of the tiles, and the blur part reads the kernel's passband droop as
  * lost detail (u 0.685 and 0.717 for 0.800).  So a candidate of a small
  * enlargement (source at least WEAK_MIN_SOURCE of the axis: factors up
- * to 1.43; from 1.5x the tiles confirm the true sources of the bench) that
+ * to 1.43; the tangent map's crops confirm every true source from 1.5x) that
  * the tiles do not confirm is still taken when it shows in at least
  * WEAK_TILE_SHARE of them and the blur part, an independent reading,
  * agrees: at most m / n (the axis has no detail above the source's
