@@ -1039,6 +1039,78 @@ static void lee_tangent_1024_non_interpolating(void)
 	image_release(&map);
 }
 
+/*
+ * The guard of the small-enlargement rule at the JPEG grid (measure_sharpness.c,
+ * weak_mirror_agrees): a 1/f^2 source (white noise over six octaves, each
+ * blurred with sigma 0.45 * 2^o and weighted by it: equal energy per
+ * octave, Field 1987), 1024 square, its 8x8 blocks coded with the
+ * coefficients from 6 up zeroed (as a quantiser does, ITU-T T.81 A.3.3),
+ * at 8 bits, reduced to 819 with Lanczos-3 and enlarged back by Mitchell.
+ * Its grid harmonic 768 (u = 6) is a DCT candidate with a few coherent
+ * tiles, and the blur part reads 0.669, 0.89 of 768 / 1024: without the
+ * grid guard the rule took 768, "enlarged from 768".  No axis may read a
+ * source at a harmonic of the zeroed coefficients.
+ */
+static void weak_rule_not_at_the_jpeg_grid(void)
+{
+	struct error err = ERROR_INIT;
+	struct image src = { 0 }, small = { 0 }, up = { 0 };
+	struct sharpness_result r;
+	int n = 1024, m = 819, o, bx, by, u, v, x, y, a;
+	float *w = malloc((size_t)n * n * sizeof(float)), *b = malloc((size_t)n * n * sizeof(float));
+	double lo = HUGE_VAL, hi = -HUGE_VAL, c[8][8], blk[8][8], coef[8][8];
+	size_t i;
+
+	CHECK_OK(image_alloc(&src, n, n, 1, &err), &err);
+	memset(src.data, 0, (size_t)n * n * sizeof(float));
+	for (o = 0; o < 6; o++) {
+		double sigma = 0.45 * (1 << o);
+
+		for (i = 0; i < (size_t)n * n; i++)
+			w[i] = noise_at((uint32_t)(i + 104729u * (uint32_t)o)) - 0.5f;
+		gaussian_blur(w, b, n, n, sigma);
+		for (i = 0; i < (size_t)n * n; i++)
+			src.data[i] += (float)sigma * b[i];
+	}
+	for (i = 0; i < (size_t)n * n; i++) {
+		lo = fmin(lo, src.data[i]);
+		hi = fmax(hi, src.data[i]);
+	}
+	for (i = 0; i < (size_t)n * n; i++)
+		src.data[i] = (float)(0.5 + 0.3 * ((src.data[i] - lo) / (hi - lo) - 0.5));
+	dct8_basis(c);
+	for (by = 0; by < n; by += 8)
+		for (bx = 0; bx < n; bx += 8) {
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					blk[y][x] = src.data[(size_t)(by + y) * n + bx + x];
+			dct8_forward(c, blk, coef);
+			for (v = 0; v < 8; v++)
+				for (u = 0; u < 8; u++)
+					if (u >= 6 || v >= 6)
+						coef[v][u] = 0.0;
+			dct8_inverse(c, coef, blk);
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					src.data[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
+		}
+	to_8bit(&src);
+	CHECK_OK(image_resize(&src, m, m, "lanczos3", &small, &err), &err);
+	CHECK_OK(image_resize(&small, n, n, "mitchell", &up, &err), &err);
+	to_8bit(&up);
+	CHECK_OK(measure_sharpness(up.data, n, n, NULL, &r, &err), &err);
+	printf("  1/f^2 noise, blocks cut from 6, Mitchell x1.25: u %.3f%s, v %.3f%s\n",
+	       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+	       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+	for (a = 0; a < 2; a++)
+		CHECK(!r.axis[a].resampled || (r.axis[a].source != 768 && r.axis[a].source != 896));
+	image_release(&src);
+	image_release(&small);
+	image_release(&up);
+	free(w);
+	free(b);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1074,6 +1146,7 @@ int main(int argc, char **argv)
 			T(water_bottle_512_border),
 			T(map_col_jpeg_grid),
 			T(lee_tangent_1024_non_interpolating),
+			T(weak_rule_not_at_the_jpeg_grid),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
