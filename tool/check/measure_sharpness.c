@@ -226,18 +226,19 @@ cleanup:
  * kernels"): the Lee tangent map's 1024 crop enlarged 1.25x by Mitchell
  * and Blackman-Harris has its source 819 as the DCT's one candidate
  * (shares 0.31 to 0.60, its neighbours at most 0.23) but confirms in 20
- * to 45% of the tiles, and the blur part reads the kernel's passband droop as
- * lost detail (u 0.685 and 0.717 for 0.800).  So a candidate of a small
+ * to 45% of the tiles, and the blur part reads the kernel's passband
+ * droop as lost detail (u 0.685 and 0.717 for 0.800).  So a candidate of a small
  * enlargement (source at least WEAK_MIN_SOURCE of the axis: factors up
- * to 1.43; the tangent map's crops confirm every true source from 1.5x) that
- * the tiles do not confirm is still taken when it shows in at least
+ * to 1.43; the tangent map's crops confirm every true source from 1.5x)
+ * that the tiles do not confirm is still taken when it shows in at least
  * WEAK_TILE_SHARE of them and the blur part, an independent reading,
  * agrees: at most m / n (the axis has no detail above the source's
  * Nyquist) and at least WEAK_DROOP of it (the droop: Mitchell and
  * Blackman-Harris read 0.86 and 0.90 of Lanczos-3's 0.794 on that crop).
- * The rule never reads an axis lower than its blur part does, so it flags
- * no map; an original's crisp axis reads more than any candidate's m /
- * n, and a soft crop's false mirrors show in no tile (the WaterBottle's
+ * The rule never reads the axis lower than its blur part does (the other
+ * axis is then read across it, as across any enlargement); an original's
+ * crisp axis reads more than any candidate's m / n, and a soft crop's
+ * false mirrors show in no tile (the WaterBottle's
  * 512 crop at (1536, 1536): 454 of 512, 0 tiles, blur 0.818).  Only on an
  * axis read on all its lines: across an enlargement the axis's blur part
  * is read afterwards on the source's lines (blur_decimated), and the blur
@@ -256,14 +257,16 @@ cleanup:
 #define WEAK_GRID_BLOCK 8	/* a baseline JPEG's block (ITU-T T.81) */
 #define WEAK_GRID_FIRST 5	/* the first coefficient a quantiser zeroes (resampling.c) */
 
-static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double blur, int yes, int judged)
+static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double blur, int yes,
+			      int judged)
 {
 	int u = (int)lround((double)ax->source * WEAK_GRID_BLOCK / n);
 	int grid = n % WEAK_GRID_BLOCK == 0 && u >= WEAK_GRID_FIRST && u < WEAK_GRID_BLOCK &&
 		   abs(ax->source - n / WEAK_GRID_BLOCK * u) <= 1;
 
-	return !grid && ax->source >= WEAK_MIN_SOURCE * n && judged > 0 && yes >= WEAK_TILE_SHARE * judged &&
-	       blur <= ax->resolution && blur >= WEAK_DROOP * ax->resolution;
+	return !grid && ax->source >= WEAK_MIN_SOURCE * n && judged > 0 &&
+	       yes >= WEAK_TILE_SHARE * judged && blur <= ax->resolution &&
+	       blur >= WEAK_DROOP * ax->resolution;
 }
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
