@@ -1085,6 +1085,121 @@ static void tangent_map_jpeg_grid(void)
 	}
 }
 
+/*
+ * The Lee tangent map (1024, a JPEG) reduced to 819 with Lanczos-3 and
+ * enlarged back 1.25x by the two non-interpolating kernels, Mitchell and
+ * Blackman-Harris, read u 0.685 and 0.717 for 0.800 (the bench's only
+ * misses on it at 1024): the DCT's one candidate on each axis is 819
+ * (shares 0.31 to 0.60), but the tiles confirm it in 20 to 45% of them,
+ * the kernels' weak mirror pairs at the source Nyquist next to the 8-bit
+ * rounding, and the blur part reads their passband droop as lost detail.
+ * With the small-enlargement rule (measure_sharpness.c,
+ * weak_mirror_agrees) both axes read within the issue's 10% of 819 /
+ * 1024 and one of them is found enlarged from 819.  At 256 and 512 the
+ * crops' tiles confirm (no miss to test there).
+ */
+static void lee_tangent_1024_non_interpolating(void)
+{
+	static const char *const fs[] = { "mitchell", "blackman-harris" };
+	struct image map = { 0 }, small = { 0 }, up = { 0 };
+	struct error err = ERROR_INIT;
+	int n = 1024, m = 819, f;
+
+	if (!crop_sized("lee-perry-smith-head/original/Infinite-Level_02_Tangent_SmoothUV.jpg", 0, 0, n, &map))
+		TEST_SKIP("no Lee Perry-Smith tangent map in %s", test_data_dir());
+	CHECK_OK(image_resize(&map, m, m, "lanczos3", &small, &err), &err);
+	for (f = 0; f < 2; f++) {
+		struct sharpness_result r;
+
+		CHECK_OK(image_resize(&small, n, n, fs[f], &up, &err), &err);
+		to_8bit(&up);
+		if (!measure_stored(&up, 1, &r)) {
+			printf("  Lee tangent map 1024, %s x1.25: u %.3f%s, v %.3f%s\n", fs[f],
+			       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+			       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+			CHECK(within(r.effective_resolution_uv[0], (double)m / n));
+			CHECK(within(r.effective_resolution_uv[1], (double)m / n));
+			CHECK((r.axis[0].resampled && r.axis[0].source == m) ||
+			      (r.axis[1].resampled && r.axis[1].source == m));
+		}
+		image_release(&up);
+	}
+	image_release(&small);
+	image_release(&map);
+}
+
+/*
+ * The guard of the small-enlargement rule at the JPEG grid (measure_sharpness.c,
+ * weak_mirror_agrees): a 1/f^2 source (white noise over six octaves, each
+ * blurred with sigma 0.45 * 2^o and weighted by it: equal energy per
+ * octave, Field 1987), 1024 square, its 8x8 blocks coded with the
+ * coefficients from 6 up zeroed (as a quantiser does, ITU-T T.81 A.3.3),
+ * at 8 bits, reduced to 819 with Lanczos-3 and enlarged back by Mitchell.
+ * Its grid harmonic 768 (u = 6) is a DCT candidate with a few coherent
+ * tiles, and the blur part reads 0.669, 0.89 of 768 / 1024: without the
+ * grid guard the rule took 768, "enlarged from 768".  No axis may read a
+ * source at a harmonic of the zeroed coefficients.
+ */
+static void weak_rule_not_at_the_jpeg_grid(void)
+{
+	struct error err = ERROR_INIT;
+	struct image src = { 0 }, small = { 0 }, up = { 0 };
+	struct sharpness_result r;
+	int n = 1024, m = 819, o, bx, by, u, v, x, y, a;
+	float *w = malloc((size_t)n * n * sizeof(float)), *b = malloc((size_t)n * n * sizeof(float));
+	double lo = HUGE_VAL, hi = -HUGE_VAL, c[8][8], blk[8][8], coef[8][8];
+	size_t i;
+
+	CHECK_OK(image_alloc(&src, n, n, 1, &err), &err);
+	memset(src.data, 0, (size_t)n * n * sizeof(float));
+	for (o = 0; o < 6; o++) {
+		double sigma = 0.45 * (1 << o);
+
+		for (i = 0; i < (size_t)n * n; i++)
+			w[i] = noise_at((uint32_t)(i + 104729u * (uint32_t)o)) - 0.5f;
+		gaussian_blur(w, b, n, n, sigma);
+		for (i = 0; i < (size_t)n * n; i++)
+			src.data[i] += (float)sigma * b[i];
+	}
+	for (i = 0; i < (size_t)n * n; i++) {
+		lo = fmin(lo, src.data[i]);
+		hi = fmax(hi, src.data[i]);
+	}
+	for (i = 0; i < (size_t)n * n; i++)
+		src.data[i] = (float)(0.5 + 0.3 * ((src.data[i] - lo) / (hi - lo) - 0.5));
+	dct8_basis(c);
+	for (by = 0; by < n; by += 8)
+		for (bx = 0; bx < n; bx += 8) {
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					blk[y][x] = src.data[(size_t)(by + y) * n + bx + x];
+			dct8_forward(c, blk, coef);
+			for (v = 0; v < 8; v++)
+				for (u = 0; u < 8; u++)
+					if (u >= 6 || v >= 6)
+						coef[v][u] = 0.0;
+			dct8_inverse(c, coef, blk);
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					src.data[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
+		}
+	to_8bit(&src);
+	CHECK_OK(image_resize(&src, m, m, "lanczos3", &small, &err), &err);
+	CHECK_OK(image_resize(&small, n, n, "mitchell", &up, &err), &err);
+	to_8bit(&up);
+	CHECK_OK(measure_sharpness(up.data, n, n, NULL, &r, &err), &err);
+	printf("  1/f^2 noise, blocks cut from 6, Mitchell x1.25: u %.3f%s, v %.3f%s\n",
+	       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
+	       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+	for (a = 0; a < 2; a++)
+		CHECK(!r.axis[a].resampled || (r.axis[a].source != 768 && r.axis[a].source != 896));
+	image_release(&src);
+	image_release(&small);
+	image_release(&up);
+	free(w);
+	free(b);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1121,6 +1236,8 @@ int main(int argc, char **argv)
 			T(map_col_jpeg_grid),
 			T(crisp_detail_on_an_enlarged_layer),
 			T(tangent_map_jpeg_grid),
+			T(lee_tangent_1024_non_interpolating),
+			T(weak_rule_not_at_the_jpeg_grid),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
