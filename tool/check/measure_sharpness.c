@@ -294,12 +294,34 @@ static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double bl
 	       blur >= WEAK_DROOP * ax->resolution;
 }
 
+/*
+ * How many tiles of 'span' lines an axis of n lines is cut into across the
+ * axis confirmed.  Across a replication (whole 1) only whole tiles count,
+ * as on the source itself: its picked lines are the source's lines, and
+ * span holds CONFIRM_TILE of them, so the tiles are the ones the source's
+ * own confirmation would judge, and u reads what the source reads.  A last
+ * tile overlapping the one before (resampling.c, tiles_run) judged the
+ * source's last lines twice: SheenCloth's weave (a thread pitch of 98
+ * cycles per 256 texels, whose sidebands flip the DCT's signs about 196 as
+ * a mirror would) confirmed a false u source 196 of 256 under a nearest
+ * 1.5x v-only enlargement in 7 of 12 tiles, where its 171-row source
+ * confirms it in 3 of 8 and reads u 1.000 (docs/measurements.md, "The u
+ * of v-only enlargements").  Across an interpolation the picked lines are
+ * blends, no tiles of the source, and the overlap stays: without it the
+ * WaterBottle's 256 crop lost true sources (11 to 14 readings off).
+ */
+static int tiles_across(int n, int span, int whole)
+{
+	return whole ? n / span : (n + span - 1) / span;
+}
+
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
-			   struct error *err)
+			   int whole, struct error *err)
 {
 	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
-	int nx = (plane0->w + tw - 1) / tw, ny = (plane0->h + th - 1) / th;
+	int nx = a ? tiles_across(plane0->w, tw, whole) : (plane0->w + tw - 1) / tw;
+	int ny = a ? (plane0->h + th - 1) / th : tiles_across(plane0->h, th, whole);
 	signed char *shows;
 	int t, i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
 	int n = a ? plane0->h : plane0->w;
@@ -402,7 +424,8 @@ static int confirm_across(const struct plane_src *plane0, const uint8_t *mask,
 	for (i = 0; i < k; i++)
 		keep[lines[i]] = 1;
 	span = (int)ceil((double)CONFIRM_TILE * n / k);
-	ret = confirm_locally(plane0, mask, ax, a, blur, span < n ? span : n, keep, err);
+	ret = confirm_locally(plane0, mask, ax, a, blur, span < n ? span : n, keep, other->nearest,
+			      err);
 	free(keep);
 	free(lines);
 	return ret;
@@ -460,9 +483,10 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 	 * across is read on all lines, as it always was.
 	 */
 	found = *rs;
-	if (confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, err) ||
+	if (confirm_locally(&planes[0], mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, 0, err) ||
 	    (rs->v.detected ? confirm_across(&planes[0], mask, &rs->u, 0, blur[0], &rs->v, err)
-			    : confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, err)))
+			    : confirm_locally(&planes[0], mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0,
+					      err)))
 		return -1;
 	if (rs->u.detected && found.v.detected) {
 		rs->v = found.v;
