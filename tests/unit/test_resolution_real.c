@@ -685,6 +685,51 @@ static void v_only_replication_reads_the_source(void)
 }
 
 /*
+ * A replication along v leaves the source's rows exactly, so u reads what
+ * the source reads (measure_sharpness.c, tiles_across): SheenCloth's weave
+ * reduced along v to 171 rows (Lanczos-3, as the bench) and enlarged 1.5x
+ * by nearest.  Its u candidate 196 of 256 (the weave's) shows in 3 of the
+ * source's 8 tiles and it reads u 1.000; with a last tile overlapping the
+ * one before, the enlargement judged 12 and confirmed it in 7 (u 0.766,
+ * measured).  Exact equality: the tiles, their lines and the blur part's
+ * decimated map are the source's, so nothing but the DCT votes (the same
+ * candidate either way) differs.  The 2x to 4x sources read 0.766
+ * themselves (a v reduction smooths the weave, docs/measurements.md) and
+ * are not the original's: only their equality is asserted.
+ */
+static void v_only_replication_of_the_weave(void)
+{
+	static const double fs[] = { 1.5, 2.0, 3.0 };
+	struct error err = ERROR_INIT;
+	struct image crop = { 0 };
+	int i;
+
+	if (!crop_of("sheen-cloth/original/technicalFabricSmall_basecolor_256.png", 0, 0, &crop))
+		TEST_SKIP("no SheenCloth base colour in %s", test_data_dir());
+	for (i = 0; i < (int)(sizeof(fs) / sizeof(fs[0])); i++) {
+		struct image small = { 0 }, up = { 0 };
+		struct sharpness_result r0, r;
+		int m = (int)lround(CROP / fs[i]);
+
+		CHECK_OK(image_resize(&crop, CROP, m, "lanczos3", &small, &err), &err);
+		to_8bit(&small);
+		CHECK_OK(image_resize(&small, CROP, CROP, "nearest", &up, &err), &err);
+		if (measure_stored(&small, 0, &r0) || measure_stored(&up, 0, &r))
+			break;
+		printf("  SheenCloth nearest x%.1f in v: u %.3f (source %.3f), v %.3f\n", fs[i],
+		       r.effective_resolution_uv[0], r0.effective_resolution_uv[0],
+		       r.effective_resolution_uv[1]);
+		CHECK(r.axis[1].resampled && r.axis[1].nearest && r.axis[1].source == m);
+		CHECK(r.effective_resolution_uv[0] == r0.effective_resolution_uv[0]);
+		if (i == 0)
+			CHECK(within(r.effective_resolution_uv[0], 1.0));
+		image_release(&small);
+		image_release(&up);
+	}
+	image_release(&crop);
+}
+
+/*
  * Gaussian blurs: the convention is what the measure reads for the same
  * blur of white noise (flat spectrum), 1/f^2 noise (natural textures) and
  * 1/f^3 noise (step edges) at 512; a real map's spectrum lies among
@@ -1224,6 +1269,7 @@ int main(int argc, char **argv)
 			T(v_only_reads_u_as_the_source),
 			T(v_only_blend_reads_u_as_the_source),
 			T(v_only_replication_reads_the_source),
+			T(v_only_replication_of_the_weave),
 			T(v_only_u_of_real_maps),
 			T(v_only_u_across_candidates),
 			T(blur_follows_the_convention),
