@@ -301,12 +301,12 @@ static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double bl
  * span holds CONFIRM_TILE of them, so the tiles are the ones the source's
  * own confirmation would judge, and u reads what the source reads.  A last
  * tile overlapping the one before (resampling.c, tiles_run) judged the
- * source's last lines twice: SheenCloth's weave (a thread pitch of 98
- * cycles per 256 texels, whose sidebands flip the DCT's signs about 196 as
- * a mirror would) confirmed a false u source 196 of 256 under a nearest
- * 1.5x v-only enlargement in 7 of 12 tiles, where its 171-row source
- * confirms it in 3 of 8 and reads u 1.000 (docs/measurements.md, "The u
- * of v-only enlargements").  Across an interpolation the picked lines are
+ * source's last lines twice: SheenCloth's weave (its u spectrum's comb
+ * has teeth paired about 196 of 256, as a mirror would) confirmed a false
+ * u source 196 under a nearest 1.5x v-only enlargement in 7 of 12 tiles,
+ * where its 171-row source confirms it in 3 of 8 and reads u 1.000
+ * (docs/measurements.md, "The confusion table (issue 9)", the SheenCloth
+ * paragraph).  Across an interpolation the picked lines are
  * blends, no tiles of the source, and the overlap stays: without it the
  * WaterBottle's 256 crop lost true sources (11 to 14 readings off).
  */
