@@ -693,13 +693,14 @@ static void v_only_replication_reads_the_source(void)
  * one before, the enlargement judged 12 and confirmed it in 7 (u 0.766,
  * measured).  Exact equality: the tiles, their lines and the blur part's
  * decimated map are the source's, so nothing but the DCT votes (the same
- * candidate either way) differs.  The 2x to 4x sources read 0.766
- * themselves (a v reduction smooths the weave, docs/measurements.md) and
- * are not the original's: only their equality is asserted.
+ * candidate either way) differs (at 3x and 4x the source has under
+ * ACROSS_MIN_WHOLE whole tiles and the overlap stays: not asserted).  The
+ * 2x source reads 0.766 itself (a v reduction smooths the weave,
+ * docs/measurements.md) and is not the original's: only equality there.
  */
 static void v_only_replication_of_the_weave(void)
 {
-	static const double fs[] = { 1.5, 2.0, 3.0 };
+	static const double fs[] = { 1.5, 2.0 };
 	struct error err = ERROR_INIT;
 	struct image crop = { 0 };
 	int i;

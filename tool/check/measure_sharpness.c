@@ -308,11 +308,18 @@ static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double bl
  * (docs/measurements.md, "The confusion table (issue 9)", the SheenCloth
  * paragraph).  Across an interpolation the picked lines are
  * blends, no tiles of the source, and the overlap stays: without it the
- * WaterBottle's 256 crop lost true sources (11 to 14 readings off).
+ * WaterBottle's 256 crop lost true sources (11 to 14 readings off).  So it
+ * does where fewer than ACROSS_MIN_WHOLE whole tiles fit: one row of 4
+ * tiles then decides alone, and soft noise under two crisp decals
+ * replicated 3x along v (85 source rows of a 256 map) confirmed a false u
+ * source in it (u 0.680 for its blur part's 0.560; measured,
+ * tests/unit/test_resolution_real.c, v_only_replication_reads_the_source).
  */
+#define ACROSS_MIN_WHOLE 2
+
 static int tiles_across(int n, int span, int whole)
 {
-	return whole ? n / span : (n + span - 1) / span;
+	return whole && n / span >= ACROSS_MIN_WHOLE ? n / span : (n + span - 1) / span;
 }
 
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
