@@ -125,6 +125,35 @@ static inline void dct8_inverse(const double c[8][8], const double coef[8][8], d
 }
 
 /*
+ * p (n x n, n a multiple of 8) with every 8x8 block from (0, 0) coded as a
+ * baseline JPEG codes it (the transform above) with its coefficients u >=
+ * from or v >= from zeroed, as a quantiser zeroes the top ones, and the
+ * rest kept.
+ */
+static inline void dct8_cut_blocks(float *p, int n, int from)
+{
+	double c[8][8], blk[8][8], coef[8][8];
+	int bx, by, u, v, x, y;
+
+	dct8_basis(c);
+	for (by = 0; by < n; by += 8)
+		for (bx = 0; bx < n; bx += 8) {
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					blk[y][x] = p[(size_t)(by + y) * n + bx + x];
+			dct8_forward(c, blk, coef);
+			for (v = 0; v < 8; v++)
+				for (u = 0; u < 8; u++)
+					if (u >= from || v >= from)
+						coef[v][u] = 0.0;
+			dct8_inverse(c, coef, blk);
+			for (y = 0; y < 8; y++)
+				for (x = 0; x < 8; x++)
+					p[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
+		}
+}
+
+/*
  * The pass an enlargement along v makes along u, which it does not scale:
  * OpenImageIO's resize filters both axes, so along u every output texel
  * is the source's texels weighted by the kernel at whole-texel offsets:

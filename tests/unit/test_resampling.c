@@ -131,32 +131,41 @@ static void one_profile_says_nothing(void)
 }
 
 /*
- * p (n x n, n a multiple of 8) with every 8x8 block from (0, 0) coded as a
- * baseline JPEG codes it (ITU-T T.81 A.3.3: the orthonormal 2-D DCT-II of
- * the block) with its coefficients u >= 6 or v >= 6 zeroed, as a q~90
- * quantiser zeroes them in most of Map-COL's blocks, and the rest kept.
+ * White noise of m x m enlarged to n x n (bilinear; m = n: the noise
+ * itself), its 8x8 blocks coded with the coefficients u >= 6 or v >= 6
+ * zeroed (dct8_cut_blocks), as a q~90 quantiser zeroes them in most of
+ * Map-COL's blocks; with 'shade', 4 (sin(2 pi x / 64) + sin(2 pi y / 64))
+ * added after the coding.  r: what the sharpness measure reads of it.
  */
-static void block_lowpassed(float *p, int n)
-{
-	double c[8][8], blk[8][8], coef[8][8];
-	int bx, by, u, v, x, y;
+#define PI 3.14159265358979323846
 
-	dct8_basis(c);
-	for (by = 0; by < n; by += 8)
-		for (bx = 0; bx < n; bx += 8) {
-			for (y = 0; y < 8; y++)
-				for (x = 0; x < 8; x++)
-					blk[y][x] = p[(size_t)(by + y) * n + bx + x];
-			dct8_forward(c, blk, coef);
-			for (v = 0; v < 8; v++)
-				for (u = 0; u < 8; u++)
-					if (u >= 6 || v >= 6)
-						coef[v][u] = 0.0;
-			dct8_inverse(c, coef, blk);
-			for (y = 0; y < 8; y++)
-				for (x = 0; x < 8; x++)
-					p[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
-		}
+static void coded_noise_reading(int m, int n, int shade, const char *what, struct sharpness_result *r)
+{
+	float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
+	struct error err = ERROR_INIT;
+	int i;
+
+	for (i = 0; i < m * m; i++)
+		src[i] = (float)(0.25 + 0.5 * unit_hash(21, (uint32_t)i));
+	CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
+	dct8_cut_blocks(p, n, 6);
+	if (shade)
+		for (i = 0; i < n * n; i++)
+			p[i] += (float)(4.0 * (sin(2.0 * PI * (i % n) / 64.0) + sin(2.0 * PI * (i / n) / 64.0)));
+	CHECK_OK(measure_sharpness(p, n, n, NULL, r, &err), &err);
+	printf("  %s%s: blockiness %.2f, u %.3f%s, v %.3f%s\n", what, shade ? " under shading" : "",
+	       r->blockiness, r->effective_resolution_uv[0], r->axis[0].resampled ? " (enlarged)" : "",
+	       r->effective_resolution_uv[1], r->axis[1].resampled ? " (enlarged)" : "");
+	free(src);
+	free(p);
+}
+
+/* An enlargement from m of n, found along both axes within half a texel (the DCT reads whole indices). */
+static void check_enlarged_from(const struct sharpness_result *r, int m, int n)
+{
+	CHECK(r->axis[0].resampled && r->axis[1].resampled);
+	CHECK_NEAR(r->effective_resolution_uv[0], (double)m / n, 0.5 / n);
+	CHECK_NEAR(r->effective_resolution_uv[1], (double)m / n, 0.5 / n);
 }
 
 /*
@@ -172,32 +181,17 @@ static void block_lowpassed(float *p, int n)
  */
 static void jpeg_grid_harmonics_are_not_sources(void)
 {
-	int n = 256, k, i;
+	int n = 256, k;
 
 	for (k = 0; k < 3; k++) {
 		int m = k == 0 ? n : k == 1 ? n / 2 : 3 * n / 8;
-		float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
 		struct sharpness_result r;
-		struct error err = ERROR_INIT;
 
-		for (i = 0; i < m * m; i++)
-			src[i] = (float)(0.25 + 0.5 * unit_hash(21, (uint32_t)i));
-		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
-		block_lowpassed(p, n);
-		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
-		printf("  %s: blockiness %.2f, u %.3f%s, v %.3f%s\n", k == 0 ? "original" : k == 1 ? "2x" : "8/3x",
-		       r.blockiness,
-		       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
-		       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
-		if (k == 0) {
+		coded_noise_reading(m, n, 0, k == 0 ? "original" : k == 1 ? "2x" : "8/3x", &r);
+		if (k == 0)
 			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
-		} else {
-			CHECK(r.axis[0].resampled && r.axis[1].resampled);
-			CHECK_NEAR(r.effective_resolution_uv[0], (double)m / n, 0.5 / n);
-			CHECK_NEAR(r.effective_resolution_uv[1], (double)m / n, 0.5 / n);
-		}
-		free(src);
-		free(p);
+		else
+			check_enlarged_from(&r, m, n);
 	}
 }
 
@@ -213,39 +207,20 @@ static void jpeg_grid_harmonics_are_not_sources(void)
  * enlargement under the same coding and shading keeps its source at u = 4
  * (0.5 within half a texel).
  */
-#define PI 3.14159265358979323846
-
 static void jpeg_grid_under_smooth_shading(void)
 {
-	int n = 256, k, i;
+	int n = 256, k;
 
 	for (k = 0; k < 2; k++) {
 		int m = k == 0 ? n : n / 2;
-		float *src = malloc((size_t)m * m * sizeof(float)), *p = malloc((size_t)n * n * sizeof(float));
 		struct sharpness_result r;
-		struct error err = ERROR_INIT;
 
-		for (i = 0; i < m * m; i++)
-			src[i] = (float)(0.25 + 0.5 * unit_hash(21, (uint32_t)i));
-		CHECK_OK(resample_plane(src, m, m, p, n, n, RESAMPLE_BILINEAR, &err), &err);
-		block_lowpassed(p, n);
-		for (i = 0; i < n * n; i++)
-			p[i] += (float)(4.0 * (sin(2.0 * PI * (i % n) / 64.0) + sin(2.0 * PI * (i / n) / 64.0)));
-		CHECK_OK(measure_sharpness(p, n, n, NULL, &r, &err), &err);
-		printf("  %s under shading: blockiness %.2f, u %.3f%s, v %.3f%s\n", k == 0 ? "original" : "2x",
-		       r.blockiness,
-		       r.effective_resolution_uv[0], r.axis[0].resampled ? " (enlarged)" : "",
-		       r.effective_resolution_uv[1], r.axis[1].resampled ? " (enlarged)" : "");
+		coded_noise_reading(m, n, 1, k == 0 ? "original" : "2x", &r);
 		CHECK(r.blockiness < 1.2);
-		if (k == 0) {
+		if (k == 0)
 			CHECK(!r.axis[0].resampled && !r.axis[1].resampled);
-		} else {
-			CHECK(r.axis[0].resampled && r.axis[1].resampled);
-			CHECK_NEAR(r.effective_resolution_uv[0], (double)m / n, 0.5 / n);
-			CHECK_NEAR(r.effective_resolution_uv[1], (double)m / n, 0.5 / n);
-		}
-		free(src);
-		free(p);
+		else
+			check_enlarged_from(&r, m, n);
 	}
 }
 

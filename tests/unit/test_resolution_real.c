@@ -1191,9 +1191,9 @@ static void weak_rule_not_at_the_jpeg_grid(void)
 	struct error err = ERROR_INIT;
 	struct image src = { 0 }, small = { 0 }, up = { 0 };
 	struct sharpness_result r;
-	int n = 1024, m = 819, o, bx, by, u, v, x, y, a;
+	int n = 1024, m = 819, o, a;
 	float *w = malloc((size_t)n * n * sizeof(float)), *b = malloc((size_t)n * n * sizeof(float));
-	double lo = HUGE_VAL, hi = -HUGE_VAL, c[8][8], blk[8][8], coef[8][8];
+	double lo = HUGE_VAL, hi = -HUGE_VAL;
 	size_t i;
 
 	CHECK_OK(image_alloc(&src, n, n, 1, &err), &err);
@@ -1213,22 +1213,7 @@ static void weak_rule_not_at_the_jpeg_grid(void)
 	}
 	for (i = 0; i < (size_t)n * n; i++)
 		src.data[i] = (float)(0.5 + 0.3 * ((src.data[i] - lo) / (hi - lo) - 0.5));
-	dct8_basis(c);
-	for (by = 0; by < n; by += 8)
-		for (bx = 0; bx < n; bx += 8) {
-			for (y = 0; y < 8; y++)
-				for (x = 0; x < 8; x++)
-					blk[y][x] = src.data[(size_t)(by + y) * n + bx + x];
-			dct8_forward(c, blk, coef);
-			for (v = 0; v < 8; v++)
-				for (u = 0; u < 8; u++)
-					if (u >= 6 || v >= 6)
-						coef[v][u] = 0.0;
-			dct8_inverse(c, coef, blk);
-			for (y = 0; y < 8; y++)
-				for (x = 0; x < 8; x++)
-					src.data[(size_t)(by + y) * n + bx + x] = (float)blk[y][x];
-		}
+	dct8_cut_blocks(src.data, n, 6);
 	to_8bit(&src);
 	CHECK_OK(image_resize(&src, m, m, "lanczos3", &small, &err), &err);
 	CHECK_OK(image_resize(&small, n, n, "mitchell", &up, &err), &err);
