@@ -1182,9 +1182,12 @@ static void lee_tangent_1024_non_interpolating(void)
  * coefficients from 6 up zeroed (as a quantiser does, ITU-T T.81 A.3.3),
  * at 8 bits, reduced to 819 with Lanczos-3 and enlarged back by Mitchell.
  * Its grid harmonic 768 (u = 6) is a DCT candidate with a few coherent
- * tiles, and the blur part reads 0.669, 0.89 of 768 / 1024: without the
- * grid guard the rule took 768, "enlarged from 768".  No axis may read a
- * source at a harmonic of the zeroed coefficients.
+ * tiles, and the blur part reads 0.669, 0.89 of 768 / 1024: with neither
+ * the guard nor the JPEG grid's own test (resampling.c, grid_quiet_excess,
+ * which takes the harmonics out of the candidates when it finds the grid)
+ * the rule took 768, "enlarged from 768"; either one alone holds it
+ * (measured by turning each off).  No axis may read a source at a harmonic
+ * of the zeroed coefficients.
  */
 static void weak_rule_not_at_the_jpeg_grid(void)
 {

@@ -270,8 +270,8 @@ static int bands_agree(double blur, double resolution)
  * on all lines is no reading of it (the WaterBottle's 256 crop, nearest 4x
  * along v only: u took a false 207 of 256 against 0.740 on all rows, the
  * source's rows reading 1.000).  Nor at a JPEG grid harmonic n u / 8 of
- * the coefficients a quantiser zeroes (u = 5 to 7, resampling.c's
- * GRID_FIRST_ZEROED), blocky or not: white noise summed over six octaves
+ * the coefficients a quantiser zeroes (resampling_grid_harmonic: u = 5 to
+ * 7, within the reach the DCT's pick uses), blocky or not: white noise summed over six octaves
  * (1/f^2), its 8x8 blocks' coefficients from 6 up zeroed, at 1024,
  * enlarged 1.25x by Mitchell, took 768 of 1024 (u = 6) for its source 819
  * (its blockiness under resampling.c's gate).
@@ -279,17 +279,11 @@ static int bands_agree(double blur, double resolution)
 #define WEAK_MIN_SOURCE 0.7
 #define WEAK_TILE_SHARE 0.15
 #define WEAK_DROOP 0.85
-#define WEAK_GRID_BLOCK 8	/* a baseline JPEG's block (ITU-T T.81) */
-#define WEAK_GRID_FIRST 5	/* the first coefficient a quantiser zeroes (resampling.c) */
 
 static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double blur, int yes,
 			      int judged)
 {
-	int u = (int)lround((double)ax->source * WEAK_GRID_BLOCK / n);
-	int grid = n % WEAK_GRID_BLOCK == 0 && u >= WEAK_GRID_FIRST && u < WEAK_GRID_BLOCK &&
-		   abs(ax->source - n / WEAK_GRID_BLOCK * u) <= 1;
-
-	return !grid && ax->source >= WEAK_MIN_SOURCE * n && judged > 0 &&
+	return !resampling_grid_harmonic(ax->source, n) && ax->source >= WEAK_MIN_SOURCE * n && judged > 0 &&
 	       yes >= WEAK_TILE_SHARE * judged && blur <= ax->resolution &&
 	       blur >= WEAK_DROOP * ax->resolution;
 }

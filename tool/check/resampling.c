@@ -265,8 +265,7 @@ cleanup:
 	return ret;
 }
 
-/* Index c of an axis of n texels is a JPEG grid harmonic of a zeroed coefficient (u >= GRID_FIRST_ZEROED). */
-static int grid_harmonic(int c, int n)
+int resampling_grid_harmonic(int c, int n)
 {
 	int u = (int)lround((double)c * GRID_BLOCK / n);
 
@@ -295,7 +294,7 @@ static void pick(const long long *inv, const long long *pairs, int n, int grid, 
 
 #define SHARE(i) (pairs[i] > 0 ? 2.0 * (double)inv[i] / (double)pairs[i] - 1.0 : -1.0)
 	for (c = lo; c <= hi; c++)
-		if ((!grid || !grid_harmonic(c, n)) && (best < 0 || SHARE(c) > SHARE(best)))
+		if ((!grid || !resampling_grid_harmonic(c, n)) && (best < 0 || SHARE(c) > SHARE(best)))
 			best = c;
 	if (best < 0 || SHARE(best) < MIN_SCORE)
 		return;
@@ -304,7 +303,7 @@ static void pick(const long long *inv, const long long *pairs, int n, int grid, 
 		s[0] = SHARE(c - 1);
 		s[1] = SHARE(c);
 		s[2] = SHARE(c + 1);
-		if (grid && grid_harmonic(c, n))
+		if (grid && resampling_grid_harmonic(c, n))
 			continue;
 		if (c == best || (s[1] >= MIN_SCORE && s[1] >= SHARE(best) - SCORE_SLACK &&
 				  s[1] >= s[0] && s[1] >= s[2])) {
@@ -650,7 +649,7 @@ static int detect_axis(float *bands, int nb, int n, int g, int lines, int nplane
 		int i, harmonic = 0;
 
 		for (i = 0; i < a->ncand; i++)
-			harmonic |= grid_harmonic(a->cand[i], n);
+			harmonic |= resampling_grid_harmonic(a->cand[i], n);
 		if (harmonic) {
 			grid->on = grid_quiet_excess(grid->plane0, grid->mask) >= GRID_MIN_QUIET_EXCESS;
 			if (grid->on) {

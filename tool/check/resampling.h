@@ -72,6 +72,13 @@ int resampling_collect_align(const struct resampling_collect *c);
 void resampling_collect_row(void *ctx, int plane, int y, const float *prepared);
 
 /*
+ * 1 when index c of an axis of n texels (n a multiple of 8) lies within
+ * GRID_REACH of a JPEG grid harmonic n u / 8 of a coefficient a quantiser
+ * zeroes (u = 5, 6, 7; resampling.c): a source there may be the grid's.
+ */
+int resampling_grid_harmonic(int c, int n);
+
+/*
  * Detects from the collected rows, and from repeats in planes[0] over the
  * masked texels (mask NULL: all).  blockiness: the map's (deblock.h); a
  * map blocky enough to carry a JPEG grid, or one whose 8-texel segments
