@@ -86,42 +86,36 @@ static inline void dct8_basis(double c[8][8])
 				  cos((2 * x + 1) * u * 3.14159265358979323846 / 16.0);
 }
 
-static inline void dct8_forward(const double c[8][8], const double blk[8][8], double coef[8][8])
+/* out = M in M^T, M the basis c (forward) or its transpose (inverse). */
+static inline void dct8_apply(const double c[8][8], const double in[8][8], double out[8][8], int inverse)
 {
 	double t[8][8];
-	int u, v, x, y;
+	int i, j, k;
 
-	for (y = 0; y < 8; y++)
-		for (u = 0; u < 8; u++) {
-			t[y][u] = 0.0;
-			for (x = 0; x < 8; x++)
-				t[y][u] += c[u][x] * blk[y][x];
+#define DCT8_M(r, q) (inverse ? c[q][r] : c[r][q])
+	for (k = 0; k < 8; k++)
+		for (j = 0; j < 8; j++) {
+			t[k][j] = 0.0;
+			for (i = 0; i < 8; i++)
+				t[k][j] += DCT8_M(j, i) * in[k][i];
 		}
-	for (v = 0; v < 8; v++)
-		for (u = 0; u < 8; u++) {
-			coef[v][u] = 0.0;
-			for (y = 0; y < 8; y++)
-				coef[v][u] += c[v][y] * t[y][u];
+	for (i = 0; i < 8; i++)
+		for (j = 0; j < 8; j++) {
+			out[i][j] = 0.0;
+			for (k = 0; k < 8; k++)
+				out[i][j] += DCT8_M(i, k) * t[k][j];
 		}
+#undef DCT8_M
+}
+
+static inline void dct8_forward(const double c[8][8], const double blk[8][8], double coef[8][8])
+{
+	dct8_apply(c, blk, coef, 0);
 }
 
 static inline void dct8_inverse(const double c[8][8], const double coef[8][8], double blk[8][8])
 {
-	double t[8][8];
-	int u, v, x, y;
-
-	for (y = 0; y < 8; y++)
-		for (u = 0; u < 8; u++) {
-			t[y][u] = 0.0;
-			for (v = 0; v < 8; v++)
-				t[y][u] += c[v][y] * coef[v][u];
-		}
-	for (y = 0; y < 8; y++)
-		for (x = 0; x < 8; x++) {
-			blk[y][x] = 0.0;
-			for (u = 0; u < 8; u++)
-				blk[y][x] += c[u][x] * t[y][u];
-		}
+	dct8_apply(c, coef, blk, 1);
 }
 
 /*

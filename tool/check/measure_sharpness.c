@@ -283,14 +283,15 @@ static int bands_agree(double blur, double resolution)
 static int weak_mirror_agrees(const struct resampling_axis *ax, int n, double blur, int yes,
 			      int judged)
 {
-	return !resampling_grid_harmonic(ax->source, n) && ax->source >= WEAK_MIN_SOURCE * n && judged > 0 &&
-	       yes >= WEAK_TILE_SHARE * judged && blur <= ax->resolution &&
+	return !resampling_grid_harmonic(ax->source, n) && ax->source >= WEAK_MIN_SOURCE * n &&
+	       judged > 0 && yes >= WEAK_TILE_SHARE * judged && blur <= ax->resolution &&
 	       blur >= WEAK_DROOP * ax->resolution;
 }
 
 /*
  * How many tiles of 'span' lines an axis of n lines is cut into across the
- * axis confirmed.  Across a replication (whole 1) only whole tiles count,
+ * axis confirmed (whole 0: enough to cover it, the last one overlapping
+ * the one before).  Across a replication (whole 1) only whole tiles count,
  * as on the source itself: its picked lines are the source's lines, and
  * span holds CONFIRM_TILE of them, so the tiles are the ones the source's
  * own confirmation would judge, and u reads what the source reads.  A last
@@ -321,8 +322,7 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   int whole, struct error *err)
 {
 	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
-	int nx = a ? tiles_across(plane0->w, tw, whole) : (plane0->w + tw - 1) / tw;
-	int ny = a ? (plane0->h + th - 1) / th : tiles_across(plane0->h, th, whole);
+	int nx = tiles_across(plane0->w, tw, a && whole), ny = tiles_across(plane0->h, th, !a && whole);
 	signed char *shows;
 	int t, i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
 	int n = a ? plane0->h : plane0->w;
