@@ -121,12 +121,100 @@ static void one_profile_says_nothing(void)
 				p[(size_t)y * n + x] = (float)((1.0 + 0.5 * y / n) *
 					0.5 * (1.0 + erf((x - 31.5) / (2.0 * sqrt(2.0)))) +
 					(k ? 0.02 * (unit_hash(7, (uint32_t)(y * n + x)) - 0.5) : 0.0));
-		CHECK_OK(resampling_tiles_candidates(&src, NULL, &ax, 0, n, n, NULL, 1, 1, &out, &err), &err);
+		CHECK_OK(resampling_tiles_candidates(&src, NULL, &ax, 0, n, n, NULL, 1, 1, &out, NULL, &err), &err);
 		if (k == 0)
 			CHECK(out == -1);
 		else
 			CHECK(out >= 0);
 		free(p);
+	}
+}
+
+/*
+ * A field of long soft vertical edges, 120 of them at irregular (hashed)
+ * columns, each spanning 15 to 45% of the height at a hashed place (erf
+ * steps of sigma 'sigma' texels and hashed heights), over white noise of
+ * 1/250 (an 8-bit level): the geometry of the held-out forest photo's crop
+ * (the KDE wallpaper Path, 2560x1600.jpg at 1024x1024+1536+288), whose
+ * tree trunks cross every row of most tiles.  w x h, the edges' columns
+ * scaled by w / h (so a w-wide source holds the same field).
+ */
+static void trunks(float *p, int w, int h, double sigma, uint32_t seed)
+{
+	int e, x, y;
+
+	for (y = 0; y < h; y++)
+		for (x = 0; x < w; x++) {
+			double v = 0.5;
+
+			for (e = 0; e < 120; e++) {
+				double at = unit_hash(seed, 1000 + (uint32_t)e) * w;
+				double level = unit_hash(seed, 2000 + (uint32_t)e) - 0.5;
+				double y0 = unit_hash(seed, 3000 + (uint32_t)e) * h * 0.8;
+				double y1 = y0 + (0.15 + 0.3 * unit_hash(seed, 4000 + (uint32_t)e)) * h;
+
+				if (y >= y0 && y < y1)
+					v += 0.4 * level * erf((x + 0.5 - at) / (sigma * sqrt(2.0)));
+			}
+			v += 0.004 * (unit_hash(seed, (uint32_t)(y * w + x)) - 0.5);
+			p[(size_t)y * w + x] = (float)v;
+		}
+}
+
+/*
+ * Such edges hold a false source in the tiles: a soft step crossing every
+ * line of a tile makes them alike and its falloff passes for a stopband,
+ * so 322 of 512 (the forest crop's 644 of 1024) shows in 60 to 77% of
+ * the tiles of an original, over the 45% a candidate needs
+ * (measure_sharpness.c, CONFIRM_SHARE).  But each tile's pairs then take
+ * the phase of its own edges, not of one source grid: 49 to 64% of the
+ * tiles that show it lie within PHASE_REACH of a common grid phase (seeds
+ * 1 to 5), under the 70% asked (CONFIRM_IN_PHASE).  The same field drawn
+ * at 322 columns and enlarged to 512 by Lanczos-3 keeps one grid phase in
+ * every tile that shows it (asked: all but one, and 80% of the judged).
+ * Fails with the phase ignored (every tile that shows it counted in phase).
+ */
+static void edges_keep_no_grid_phase(void)
+{
+	int n = 512, m = 322, nt = 64, k, t;
+
+	for (k = 0; k < 10; k++) {
+		uint32_t seed = 1 + (uint32_t)(k / 2);
+		int enlarged = k % 2, judged = 0, yes = 0, in;
+		float *p = malloc((size_t)n * n * sizeof(float)), *src = malloc((size_t)m * n * sizeof(float));
+		float phase[64];
+		signed char out[64];
+		struct plane_src ps = { p, NULL, 0, n, n };
+		struct resampling_axis ax;
+		struct error err = ERROR_INIT;
+
+		if (enlarged) {
+			trunks(src, m, n, 1.0 * m / n, seed);
+			CHECK_OK(resample_plane(src, m, n, p, n, n, RESAMPLE_LANCZOS3, &err), &err);
+		} else {
+			trunks(p, n, n, 1.0, seed);
+		}
+		for (t = 0; t < n * n; t++)
+			p[t] = floorf(p[t] * 255.0f + 0.5f) / 255.0f;
+		memset(&ax, 0, sizeof(ax));
+		ax.detected = 1;
+		ax.ncand = 1;
+		ax.cand[0] = ax.source = m;
+		ax.resolution = (double)m / n;
+		CHECK_OK(resampling_tiles_candidates(&ps, NULL, &ax, 0, 64, 64, NULL, 8, 8, out, phase, &err),
+			 &err);
+		for (t = 0; t < nt; t++) {
+			judged += out[t] >= 0;
+			yes += out[t] > 0;
+		}
+		in = resampling_in_phase(out, phase, 0, 64, 8, 8, n);
+		CHECK(judged >= nt - 2 && yes >= 0.45 * judged);
+		if (enlarged)
+			CHECK(in >= yes - 1 && in >= 0.8 * judged);
+		else
+			CHECK(in < 0.7 * yes);
+		free(p);
+		free(src);
 	}
 }
 
@@ -228,5 +316,6 @@ TEST_MAIN("resampling",
 	  T(replication_beside_flat_paint),
 	  T(flat_paint_is_not_replication),
 	  T(one_profile_says_nothing),
+	  T(edges_keep_no_grid_phase),
 	  T(jpeg_grid_harmonics_are_not_sources),
 	  T(jpeg_grid_under_smooth_shading))

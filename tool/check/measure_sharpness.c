@@ -235,6 +235,29 @@ static int bands_agree(double blur, double resolution)
 }
 
 /*
+ * And the tiles that show it must show one source grid (issue 9.1, "Long
+ * straight edges", docs/measurements.md).  A tile whose lines are alike
+ * (a soft straight edge or seam crossing all of them) is coherent at any
+ * frequency and its edge's falloff passes for a stopband (resampling.c,
+ * TILE_EDGE_RATIO), so long axis-aligned edges confirm false sources:
+ * held-out originals (a forest photo's tree trunks, 644 of 1024 in u in
+ * 117 of 251 judged tiles; a soft painting's strokes, 518 of 1024 in 103
+ * of 156).  Such a tile's pairs take the phase of its own edges, while an
+ * enlargement's take the source grid's, one for the map
+ * (resampling_in_phase).  Measured at PHASE_REACH pi / 3: those two 49%
+ * and 51% of their yes tiles in phase; true enlargements 88 to 100% (the
+ * WaterBottle's 256 crop enlarged along v by the five blending kernels,
+ * the held-out FallenLeaf crop's Blackman-Harris 1.5x v-only, 7 of 8, a
+ * tile from failing the share).  The limit sits between.
+ */
+#define CONFIRM_IN_PHASE 0.7
+
+static int one_grid_phase(int in_phase, int yes)
+{
+	return in_phase >= CONFIRM_IN_PHASE * yes;
+}
+
+/*
  * Small enlargements by the non-interpolating kernels (issue 9.1).  The
  * tiles judge the mirror pairs next to the source Nyquist f0, where the
  * enlargement holds the source's own top band: after a reduction and
@@ -324,17 +347,24 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
 	int nx = tiles_across(plane0->w, tw, a && whole), ny = tiles_across(plane0->h, th, !a && whole);
 	signed char *shows;
+	float *phase;
 	int t, i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
+	int agree[RESAMPLING_MAX_CANDIDATES];
 	int n = a ? plane0->h : plane0->w;
 
 	if (!ax->detected || ax->nearest)
 		return 0;
 	shows = malloc((size_t)nx * (size_t)ny * (size_t)ax->ncand);
-	if (!shows)
-		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, span, keep, nx, ny, shows,
-					err)) {
+	phase = malloc((size_t)nx * (size_t)ny * (size_t)ax->ncand * sizeof(float));
+	if (!shows || !phase) {
 		free(shows);
+		free(phase);
+		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
+	}
+	if (resampling_tiles_candidates(plane0, mask, ax, a, CONFIRM_TILE, span, keep, nx, ny, shows,
+					phase, err)) {
+		free(shows);
+		free(phase);
 		return -1;
 	}
 	for (i = 0; i < ax->ncand; i++) {
@@ -344,12 +374,16 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			judged[i] += s[t] >= 0;
 			yes[i] += s[t] > 0;
 		}
+		agree[i] = resampling_in_phase(s, phase + (size_t)i * (size_t)nx * (size_t)ny, a, CONFIRM_TILE,
+					       nx, ny, n);
 	}
 	free(shows);
+	free(phase);
 	/* the first candidate that shows locally is the source (resampling_take) */
 	for (i = 0; i < ax->ncand; i++) {
 		resampling_take(ax, i, n);
-		if (judged[i] > 0 && yes[i] >= CONFIRM_SHARE * judged[i] && bands_agree(blur, ax->resolution))
+		if (judged[i] > 0 && yes[i] >= CONFIRM_SHARE * judged[i] && bands_agree(blur, ax->resolution) &&
+		    one_grid_phase(agree[i], yes[i]))
 			break;
 	}
 	/* none: the first small enlargement that its bands agree with */

@@ -117,6 +117,22 @@
  */
 #define GRID_QUIET 0.01
 #define GRID_MIN_QUIET_EXCESS 0.05
+/*
+ * One source grid's phase over the tiles (resampling_in_phase; issue 9.1,
+ * docs/measurements.md, "Long straight edges").  A tile's pairs keep
+ * their phase to within the coherence's spread (at coherence 0.5 over 64
+ * lines a few tenths of a radian); PHASE_REACH pi / 3 holds a third of
+ * the circle, so tiles of random phase fall in about a third of the time
+ * (half with the mean and the drift fitted to them: the held-out forest
+ * crop's false 644 of 1024, 57 of its 117 tiles).  The drift covers a
+ * candidate up to 2 texels off the source (the WaterBottle's 256 crop
+ * enlarged 2x by Catmull-Rom along v takes 127 of 128: at a reach of
+ * pi / 4, 3 of its 12 tiles in phase without the drift, 11 with it), in
+ * steps of 1 / 8 of a turn across the map.
+ */
+#define PHASE_REACH (PI / 3)
+#define PHASE_MAX_DRIFT 2.0
+#define PHASE_DRIFT_STEPS 16
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
@@ -741,7 +757,7 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
  */
 static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
 		     const double *f0, int nf, int a, int tile, int span, const uint8_t *keep, int nx,
-		     int ny, signed char *out, struct error *err)
+		     int ny, signed char *out, float *phase, struct error *err)
 {
 	int w = plane0->w, h = plane0->h, t, i;
 	size_t nt = (size_t)nx * (size_t)ny;
@@ -771,8 +787,11 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		y1 = y0 + th < h ? y0 + th : h;
 
 		memset(acc, 0, sizeof(acc));
-		for (c = 0; c < nf; c++)
+		for (c = 0; c < nf; c++) {
 			out[(size_t)c * nt + (size_t)t] = -1;
+			if (phase)
+				phase[(size_t)c * nt + (size_t)t] = NAN;
+		}
 		if (x1 - x0 < tw || y1 - y0 < th)
 			continue;	/* partial tiles at the edges: too short a window */
 		for (j = 0; j < span; j++) {
@@ -838,11 +857,47 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 				    (ctl >= TILE_ONE_PROFILE * q[5] || q[5] * fp * fp >= TILE_EDGE_RATIO * q[6] * fm * fm))
 					yes = -1;
 				out[(size_t)c * nt + (size_t)t] = (signed char)yes;
+				/*
+				 * The pairs' phase less what the window's centre
+				 * adds: the source grid's phase (resampling.h).
+				 */
+				if (phase && yes > 0)
+					phase[(size_t)c * nt + (size_t)t] = (float)remainder(
+						atan2(q[1], q[0]) - 4.0 * PI * f0[c] * ((a ? y0 : x0) + 0.5 * (tile - 1)),
+						2.0 * PI);
 			}
 		}
 	}
 	free(k);
 	return 0;
+}
+
+int resampling_in_phase(const signed char *shows, const float *phase, int a, int tile, int nx, int ny,
+			int n)
+{
+	int t, k, best = 0, nt = nx * ny;
+
+	for (k = -PHASE_DRIFT_STEPS; k <= PHASE_DRIFT_STEPS; k++) {
+		double slope = 2.0 * PI * PHASE_MAX_DRIFT * k / PHASE_DRIFT_STEPS / n, re = 0.0, im = 0.0, mean;
+		int in = 0;
+
+		for (t = 0; t < nt; t++)
+			if (shows[t] > 0) {
+				double c = (a ? t / nx : t % nx) * tile + 0.5 * (tile - 1), q = phase[t] - slope * c;
+
+				re += cos(q);
+				im += sin(q);
+			}
+		mean = atan2(im, re);
+		for (t = 0; t < nt; t++)
+			if (shows[t] > 0) {
+				double c = (a ? t / nx : t % nx) * tile + 0.5 * (tile - 1), q = phase[t] - slope * c;
+
+				in += fabs(remainder(q - mean, 2.0 * PI)) <= PHASE_REACH;
+			}
+		best = in > best ? in : best;
+	}
+	return best;
 }
 
 int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
@@ -851,17 +906,18 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 {
 	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
 
-	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, tile, NULL, nx, ny, out, err);
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, tile, NULL, nx, ny, out, NULL, err);
 }
 
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
 				const struct resampling_axis *axis, int a, int tile, int span,
-				const uint8_t *keep, int nx, int ny, signed char *out, struct error *err)
+				const uint8_t *keep, int nx, int ny, signed char *out, float *phase,
+				struct error *err)
 {
 	double f0[RESAMPLING_MAX_CANDIDATES];
 	int i;
 
 	for (i = 0; i < axis->ncand; i++)
 		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
-	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, span, keep, nx, ny, out, err);
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, span, keep, nx, ny, out, phase, err);
 }

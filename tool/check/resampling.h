@@ -118,10 +118,30 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
  * pass: out[i * nx * ny + t] for candidate i (axis->ncand of them), in
  * tiles 'tile' texels along the axis and 'span' lines across it, of which
  * only those flagged in keep count (NULL: all; keep[y] for u, whose lines
- * are rows, keep[x] for v).
+ * are rows, keep[x] for v).  phase (NULL: not wanted), laid out as out:
+ * where out is 1, the source grid's phase the tile's pairs show, in
+ * radians (-pi .. pi): phi less 2 pi c m / n, c the tile's centre along
+ * the axis (a sampled spectrum repeats every m / n cycles per texel, so
+ * S(f0 + d) S(f0 - d) = |S(f0 - d)|^2 e^(-i 2 pi x0 m / n), x0 a source
+ * sample's position from the window's centre: one value over the whole
+ * map for an enlargement, whatever the tile).  NaN elsewhere.
  */
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
 				const struct resampling_axis *axis, int a, int tile, int span,
-				const uint8_t *keep, int nx, int ny, signed char *out, struct error *err);
+				const uint8_t *keep, int nx, int ny, signed char *out, float *phase,
+				struct error *err);
+
+/*
+ * How many of the nx * ny tiles that show a candidate (shows[t] > 0;
+ * tiles 'tile' texels along axis a of n texels, laid out as
+ * resampling_tiles_candidates lays them) show one source grid: their
+ * phase within PHASE_REACH (resampling.c) of the phase of them all, best
+ * over a drift of up to PHASE_MAX_DRIFT turns across the map (a
+ * candidate a texel or two off the source, m + e, turns the phase by
+ * 2 pi e c / n at c).  A false mirror of straight edges keeps each tile's
+ * own phase (its edges'), spread over the circle.
+ */
+int resampling_in_phase(const signed char *shows, const float *phase, int a, int tile, int nx, int ny,
+			int n);
 
 #endif
