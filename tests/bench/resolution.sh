@@ -5,10 +5,10 @@
 # (each map cropped to min(CROP, its size): the 256 and 512 maps whole;
 # 512 under BENCH_QUICK); the originals sweep (crops of 256, 512, 1024 of
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
-# both axes), and the same of the normal map apart; then three 2048 maps
-# as check reads them (an original, a v-only and a both-axes enlargement)
-# and the Lee tangent map enlarged 1.25x by Mitchell, with the sharpness
-# measure's CPU.
+# both axes), and the same of the normal map apart; then four 2048 maps
+# as check reads them (an original, it blurred, a v-only and a both-axes
+# enlargement) and the Lee tangent map enlarged 1.25x by Mitchell, with
+# the sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -77,7 +77,12 @@ oiiotool "$HEAD" --resize 2048x2048 -o "$W/full/head_col_2x_diffuse.png" || benc
 # (weak_mirror_agrees; docs/measurements.md, issue 9.1) reads it 0.80 / 0.74.
 oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 1024x1024 -d uint8 \
 	-o "$W/full/head_tangent_m125_normal.png" || bench_die "oiiotool failed"
-FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal"
+# The WaterBottle blurred (9x9): its DCT candidates reach the tiles and none
+# confirms, so every candidate's tiles are judged and their grid phases
+# compared (resampling_in_phase; docs/measurements.md, "Long straight
+# edges", issue 9.1): the cost of that rule.
+oiiotool "$BOTTLE" --blur 9x9 -o "$W/full/head_bottle_blur_diffuse.png" || bench_die "oiiotool failed"
+FULL="head_bottle_diffuse head_bottle_blur_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal"
 for m in $FULL; do
 	: >"$W/full/$m.all" && : >"$W/full/$m.off"
 done
@@ -118,6 +123,7 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo "Full size (\`lightable check -v --no-cache\`; the sharpness measure's CPU: check"
 	echo "minus check with sharpness off, medians of $REPEAT runs in turns, load $(cut -d' ' -f1-3 /proc/loadavg)):"
 	echo
+	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --blur 9x9 -o head_bottle_blur_diffuse.png"
 	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --resize 2048x1024 --resize 2048x2048 -o head_bottle_v2_diffuse.png"
 	echo "    oiiotool Map-COL.jpg --resize 2048x2048 -o head_col_2x_diffuse.png"
 	echo "    oiiotool Infinite-Level_02_Tangent_SmoothUV.jpg --resize:filter=lanczos3 819x819 \\"

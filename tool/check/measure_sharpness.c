@@ -248,7 +248,12 @@ static int bands_agree(double blur, double resolution)
  * and 51% of their yes tiles in phase; true enlargements 88 to 100% (the
  * WaterBottle's 256 crop enlarged along v by the five blending kernels,
  * the held-out FallenLeaf crop's Blackman-Harris 1.5x v-only, 7 of 8, a
- * tile from failing the share).  The limit sits between.
+ * tile from failing the share).  The limit sits between.  Only on an
+ * axis read on all its lines: across an enlargement the WaterBottle's
+ * 1024 crop enlarged 2x by Catmull-Rom takes u 534 of 1024 (the true 512
+ * is no DCT candidate) in 44 of its 94 tiles, 29 of them in phase, a
+ * reading within 10% of the truth that the rule lost (u 0.618 from the
+ * blur part); the four held-out false sources were all on all lines.
  */
 #define CONFIRM_IN_PHASE 0.7
 
@@ -383,7 +388,7 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	for (i = 0; i < ax->ncand; i++) {
 		resampling_take(ax, i, n);
 		if (judged[i] > 0 && yes[i] >= CONFIRM_SHARE * judged[i] && bands_agree(blur, ax->resolution) &&
-		    one_grid_phase(agree[i], yes[i]))
+		    (keep || one_grid_phase(agree[i], yes[i])))
 			break;
 	}
 	/* none: the first small enlargement that its bands agree with */
