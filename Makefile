@@ -50,6 +50,10 @@ DEPS_BUILD = build-essential pkg-config libopenimageio-dev libopencolorio-dev \
              libkissfft-dev libpng-dev libopenexr-dev fonts-dejavu-core
 DEPS_TEST  = $(DEPS_BUILD) git chromium chromium-driver openimageio-tools pre-commit
 DEPS_BENCH = $(DEPS_TEST) blender time
+# Held-out real maps for the effective resolution (tests/bench/resolution_heldout.sh):
+# photos, paintings and game textures the rules were not tuned on; data only,
+# installed without the packages they recommend (the game itself).
+DEPS_BENCH_DATA = plasma-workspace-wallpapers ukui-wallpapers colobot-common-textures
 
 PKG_CFLAGS := $(shell pkg-config --cflags OpenImageIO OpenColorIO inih libcjson kissfft-float zlib nettle libpng 2>/dev/null)
 # OpenImageIO is linked only into the module io/image_oiio.cpp becomes
@@ -168,17 +172,17 @@ $(SAMPLE_GEN): $(BUILD)/obj/samples/make_samples.o $(LIB_OBJS) | $(PLUGIN)
 
 # -- packages ---------------------------------------------------------------
 # Installs what is missing with apt-get when run as root; otherwise prints
-# the exact command.  PKGS picks the set (build, test, bench).
+# the exact command.  The optional second argument goes to apt-get install.
 define install_missing
 	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | \
 		grep -q 'install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 		if [ "$$(id -u)" = 0 ]; then \
 			echo "installing:" $$missing; \
-			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || exit 1; \
+			apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(2) $$missing >/dev/null || exit 1; \
 		else \
 			echo "missing Debian packages; run as root:"; \
-			echo "  apt-get update && apt-get install -y" $$missing; exit 1; \
+			echo "  apt-get update && apt-get install -y" $(2) $$missing; exit 1; \
 		fi; \
 	fi
 endef
@@ -189,6 +193,7 @@ deps-test:
 	$(call install_missing,$(DEPS_TEST))
 deps-bench:
 	$(call install_missing,$(DEPS_BENCH))
+	$(call install_missing,$(DEPS_BENCH_DATA),--no-install-recommends)
 
 # -- samples and demo -------------------------------------------------------
 samples: deps

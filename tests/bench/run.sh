@@ -17,7 +17,7 @@
 # report then says so in its first line; never commit it).
 set -eu
 
-SECTIONS="bake check startup tangents resolution skin skin_compare skin_fit layout render"
+SECTIONS="bake check startup tangents resolution resolution_heldout skin skin_compare skin_fit layout render"
 
 BUILD=${1:?usage: run.sh BUILD OUT.md [SECTION...]}
 OUT=${2:?usage: run.sh BUILD OUT.md [SECTION...]}
