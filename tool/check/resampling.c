@@ -872,6 +872,12 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	return 0;
 }
 
+/* The centre along axis a of tile t of nx across (resampling_tiles_candidates' layout). */
+static double tile_centre(int t, int a, int nx, int tile)
+{
+	return (a ? t / nx : t % nx) * tile + 0.5 * (tile - 1);
+}
+
 int resampling_in_phase(const signed char *shows, const float *phase, int a, int tile, int nx, int ny,
 			int n)
 {
@@ -883,18 +889,14 @@ int resampling_in_phase(const signed char *shows, const float *phase, int a, int
 
 		for (t = 0; t < nt; t++)
 			if (shows[t] > 0) {
-				double c = (a ? t / nx : t % nx) * tile + 0.5 * (tile - 1), q = phase[t] - slope * c;
-
-				re += cos(q);
-				im += sin(q);
+				re += cos(phase[t] - slope * tile_centre(t, a, nx, tile));
+				im += sin(phase[t] - slope * tile_centre(t, a, nx, tile));
 			}
 		mean = atan2(im, re);
 		for (t = 0; t < nt; t++)
-			if (shows[t] > 0) {
-				double c = (a ? t / nx : t % nx) * tile + 0.5 * (tile - 1), q = phase[t] - slope * c;
-
-				in += fabs(remainder(q - mean, 2.0 * PI)) <= PHASE_REACH;
-			}
+			in += shows[t] > 0 &&
+			      fabs(remainder(phase[t] - slope * tile_centre(t, a, nx, tile) - mean, 2.0 * PI)) <=
+				      PHASE_REACH;
 		best = in > best ? in : best;
 	}
 	return best;
