@@ -8,7 +8,12 @@
  * the truth: 1 / factor along an enlarged axis, what the original reads
  * along one that is not, after the filter's own pass along it:
  * kept_axis_pass); per map the readings off, u and v apart (of 120), and
- * in all the cells (u / v pairs, of 60 per map) with either off.
+ * in all the cells (u / v pairs, of 60 per map) with either off.  Next to
+ * each count, the same against the content's truth (issue 9.1, "A soft
+ * source, enlarged" in docs/measurements.md): an enlarged axis's content
+ * cannot be sharper than the original's along it, so its truth is min(1 /
+ * factor, what the original reads along that axis); the axis not enlarged
+ * keeps its truth.  The marks (!) stay those of 1 / factor.
  * A map smaller than CROP is read whole (crop = min(CROP, its size)).
  *
  * 'sweep' reads originals only: crops of 256, 512 and 1024 of every map
@@ -37,6 +42,7 @@ static const char *const filters[] = {
 static const double factors[] = { 1.25, 1.5, 2.0, 3.0, 4.0 };
 static struct color_config *cfg;
 static int crop, misses, cells, readings_off;
+static int misses_content, readings_off_content;	/* against the content's truth */
 static double original_uv[2];	/* what the current map's crop reads */
 static double kept_u[6];	/* u truth of a v-only enlargement, per filter (kept_axis_truth) */
 static int crop_max;		/* the CROP asked; crop is min(crop_max, the map's size) */
@@ -155,11 +161,23 @@ static void table(const struct image *c, int is_normal, int v_only)
 				const char *mu = mark(r.effective_resolution_uv[0], tu);
 				const char *mv = mark(r.effective_resolution_uv[1], truth);
 
+				if (getenv("LT_ES_DUMP"))
+					fprintf(stderr, "ES %s %s x%.2f %s u %d %.3f %.3f v %d %.3f %.3f B %.3f %.3f\n",
+						is_normal ? "N" : "C", filters[f], factors[k], v_only ? "vonly" : "both",
+						r.axis[0].resampled, r.effective_resolution_uv[0], r.axis[0].source_resolution,
+						r.axis[1].resampled, r.effective_resolution_uv[1], r.axis[1].source_resolution, r.axis[0].blur_resolution, r.axis[1].blur_resolution);
+				const char *cu = mark(r.effective_resolution_uv[0],
+						      v_only ? tu : fmin(truth, original_uv[0]));
+				const char *cv = mark(r.effective_resolution_uv[1],
+						      fmin(truth, original_uv[1]));
+
 				printf(" %.3f%s / %.3f%s |", r.effective_resolution_uv[0], mu,
 				       r.effective_resolution_uv[1], mv);
 				cells++;
 				misses += *mu || *mv;
 				readings_off += (*mu != 0) + (*mv != 0);
+				misses_content += *cu || *cv;
+				readings_off_content += (*cu != 0) + (*cv != 0);
 			}
 			free(p);
 			image_release(&small);
@@ -230,15 +248,17 @@ static void one_map(const char *arg)
 	       is_normal ? "normal map" : "colour, linear luminance", crop, crop, original_uv[0],
 	       original_uv[1]);
 	{
-		int before = readings_off, cells_before = cells, f;
+		int before = readings_off, before_content = readings_off_content;
+		int cells_before = cells, f;
 
 		for (f = 0; f < 6; f++)
 			kept_u[f] = kept_axis_truth(&c, is_normal, filters[f]);
 
 		table(&c, is_normal, 0);
 		table(&c, is_normal, 1);
-		printf("\n%d of %d readings (u and v apart) of this map outside 10%% of the truth.\n",
-		       readings_off - before, 2 * (cells - cells_before));
+		printf("\n%d of %d readings (u and v apart) of this map outside 10%% of the truth "
+		       "(%d of the content's truth).\n", readings_off - before,
+		       2 * (cells - cells_before), readings_off_content - before_content);
 	}
 	{
 		float *p = decoded(&c, is_normal), *b;
@@ -364,7 +384,8 @@ int main(int argc, char **argv)
 	} else {
 		for (i = 2; i < argc; i++)
 			one_map(argv[i]);
-		printf("\n%d of %d enlargement cells outside 10%% of the truth (marked !).\n", misses, cells);
+		printf("\n%d of %d enlargement cells outside 10%% of the truth (marked !); %d of the "
+		       "content's truth.\n", misses, cells, misses_content);
 	}
 	color_config_free(cfg);
 	return 0;

@@ -1234,6 +1234,86 @@ static void weak_rule_not_at_the_jpeg_grid(void)
 	free(b);
 }
 
+/*
+ * A soft source, enlarged (issue 9.1): the axes read what the source
+ * reads, not m / n.  sergei's face.tga (256, flagged by the face-diffuse
+ * rule) enlarged 1.25x to 320 by Lanczos-3 and triangle (OpenImageIO, in
+ * the stored values, saved to 8 bits) read within 10% of what the
+ * original reads (the issue's tolerance; the blur part reads face.tga
+ * alike at every scale, measure_sharpness.c, SOFT_SOURCE_MAX) and under
+ * the face limit, as the original does: before, an axis found enlarged
+ * read 0.8 and the map passed.
+ */
+static void soft_face_enlarged(void)
+{
+	static const char *const fs[] = { "lanczos3", "triangle" };
+	struct image face = { 0 }, up = { 0 };
+	struct error err = ERROR_INIT;
+	struct sharpness_result r0, r;
+	int f;
+
+	if (!crop_sized("openarena-sergei/original/face.tga", 0, 0, 256, &face))
+		TEST_SKIP("no sergei face.tga in %s", test_data_dir());
+	if (measure_stored(&face, 0, &r0))
+		goto done;
+	CHECK(r0.effective_resolution < MIN_RESOLUTION);
+	for (f = 0; f < 2; f++) {
+		CHECK_OK(image_resize(&face, 320, 320, fs[f], &up, &err), &err);
+		to_8bit(&up);
+		if (!measure_stored(&up, 0, &r)) {
+			printf("  face.tga %s 1.25x: %.3f (u %.3f%s, v %.3f%s), original %.3f\n", fs[f],
+			       r.effective_resolution, r.effective_resolution_uv[0],
+			       r.axis[0].resampled ? " enlarged" : "", r.effective_resolution_uv[1],
+			       r.axis[1].resampled ? " enlarged" : "", r0.effective_resolution);
+			fprintf(stderr, "DBG e %.3f %.3f B %.3f %.3f src %d %d\n", r.axis[0].source_resolution, r.axis[1].source_resolution, r.axis[0].blur_resolution, r.axis[1].blur_resolution, r.axis[0].source, r.axis[1].source);
+			CHECK(r.axis[0].resampled || r.axis[1].resampled);
+			CHECK(within(r.effective_resolution, r0.effective_resolution));
+			CHECK(r.effective_resolution < MIN_RESOLUTION);
+		}
+		image_release(&up);
+	}
+done:
+	image_release(&face);
+}
+
+/*
+ * The same on a synthetic soft map, with the project's own resampler in
+ * float: 1/f^2 octave noise blurred with sigma 0.7 (reading about 0.5,
+ * the blur convention) enlarged 1.25x and 1.5x with Lanczos-3 is found
+ * enlarged along both axes, and each axis reads within 10% of what the
+ * source reads along it (the source read at its own size), not the m / n
+ * (0.8, 0.67) it read before.
+ */
+static void soft_noise_enlarged(void)
+{
+	static const int sizes[] = { 320, 384 };
+	struct error err = ERROR_INIT;
+	struct sharpness_result r0, r;
+	float *noise = octave_noise(CROP, 1.0), *soft = malloc((size_t)CROP * CROP * sizeof(float));
+	int k, a;
+
+	gaussian_blur(noise, soft, CROP, CROP, 0.7);
+	CHECK_OK(measure_sharpness(soft, CROP, CROP, NULL, &r0, &err), &err);
+	for (k = 0; k < 2; k++) {
+		int n = sizes[k];
+		float *up = malloc((size_t)n * n * sizeof(float));
+
+		CHECK_OK(resample_plane(soft, CROP, CROP, up, n, n, RESAMPLE_LANCZOS3, &err), &err);
+		CHECK_OK(measure_sharpness(up, n, n, NULL, &r, &err), &err);
+		printf("  noise, sigma 0.7, x%.2f: u %.3f v %.3f (source %.3f / %.3f, m / n %.3f)\n",
+		       (double)n / CROP, r.effective_resolution_uv[0], r.effective_resolution_uv[1],
+		       r0.effective_resolution_uv[0], r0.effective_resolution_uv[1], (double)CROP / n);
+		fprintf(stderr, "DBG e %.3f %.3f B %.3f %.3f src %d %d\n", r.axis[0].source_resolution, r.axis[1].source_resolution, r.axis[0].blur_resolution, r.axis[1].blur_resolution, r.axis[0].source, r.axis[1].source);
+		for (a = 0; a < 2; a++) {
+			CHECK(r.axis[a].resampled && r.axis[a].source == CROP);
+			CHECK(within(r.effective_resolution_uv[a], r0.effective_resolution_uv[a]));
+		}
+		free(up);
+	}
+	free(noise);
+	free(soft);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1273,6 +1353,8 @@ int main(int argc, char **argv)
 			T(tangent_map_jpeg_grid),
 			T(lee_tangent_1024_non_interpolating),
 			T(weak_rule_not_at_the_jpeg_grid),
+			T(soft_face_enlarged),
+			T(soft_noise_enlarged),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);

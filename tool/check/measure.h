@@ -62,6 +62,7 @@ struct sharpness_axis {
 	int source;		/* the size it was enlarged from, in texels */
 	double score;		/* resampling evidence: share of DCT sign inversions, -1..1 */
 	double blur_resolution;	/* what the band energies alone read */
+	double source_resolution;	/* enlarged: what its source reads along it (0: not asked) */
 };
 
 struct sharpness_result {

@@ -116,9 +116,12 @@ static int scan_error(const struct band_energy *bands, const char *what, struct 
 	return 0;
 }
 
-/* An axis reads its enlargement's m / n when it has one, else its bands. */
+/*
+ * An axis reads 'read': its enlargement's m / n when it has one, or what
+ * its source reads when less (enlarged_readings), else its bands.
+ */
 static void set_axis(struct sharpness_result *out, int a, const struct resampling_axis *r,
-		     double blur)
+		     double blur, double read, double source)
 {
 	struct sharpness_axis *ax = &out->axis[a];
 
@@ -127,7 +130,8 @@ static void set_axis(struct sharpness_result *out, int a, const struct resamplin
 	ax->source = r->source;
 	ax->score = r->score;
 	ax->blur_resolution = blur;
-	out->effective_resolution_uv[a] = r->detected ? r->resolution : blur;
+	ax->source_resolution = source;
+	out->effective_resolution_uv[a] = read;
 }
 
 /*
@@ -594,6 +598,207 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
 	return 0;
 }
 
+/*
+ * A soft source, enlarged (issue 9.1).  An axis found enlarged from m of n
+ * lines read m / n whatever its source held, so a soft map enlarged a
+ * little read sharper than itself: sergei's face.tga (256, 0.639 / 0.645,
+ * under the face-diffuse rule's 0.65) enlarged 1.25x by triangle,
+ * Catmull-Rom or Lanczos-3 read 0.801 / 0.801 and passed.  Its content
+ * cannot read sharper than the source does, so the axis reads the smaller
+ * of m / n and e_s, what the source reads along it.  That is the bench's
+ * convention too (tests/bench/resolution.c: the content's truth, min(1 /
+ * f, what the original reads)): the blur part reads a soft map alike at
+ * every scale (face.tga's Lanczos-3 reductions to 205, 171, 128 and 85
+ * lines read 0.61 to 0.67), so the physical e_s m / n (0.52 for 0.64 at
+ * 1.25x) would read it softer than its content, and was dropped.
+ *
+ * e_s is read on the source brought back along every axis found
+ * enlarged (source_map), the larger of that and the blur part on the map
+ * over m / n for an interpolation: both read a sharp source low (the
+ * kernel's droop near the source Nyquist; the WaterBottle's 256 crop under
+ * triangle 1.25x: 0.62 on the source's centres, 0.81 on the map), a soft
+ * one as soft as it is (face.tga 0.54 to 0.69 at 1.25x).  A replication's
+ * picked lines are the source's exactly, and its steps lift the map's own
+ * bands (face.tga nearest 1.25x: 0.87 of m / n): the picked lines alone.
+ * Measured on the bench's 256 and 1024 crops (docs/measurements.md, "A
+ * soft source, enlarged (issue 9.1)"): the sharp maps' e_s at 1.25x at
+ * least 0.81, face.tga's at most 0.69; at 1.5x and up the sharp maps' is
+ * above m / n, where the rule cannot move them.  The rule acts only under
+ * SOFT_SOURCE_MAX, between the two (their geometric middle, 0.75).
+ */
+#define SOFT_SOURCE_MAX 0.75
+
+/* Lanczos-3, the windowed sinc sinc(x) sinc(x / 3) (Duchon 1979), x in texels. */
+static double lanczos3(double x)
+{
+	double px = 3.14159265358979323846 * x;
+
+	x = fabs(x);
+	if (x < 1e-9)
+		return 1.0;
+	return x < 3.0 ? 3.0 * sin(px) * sin(px / 3.0) / (px * px) : 0.0;
+}
+
+/*
+ * The map along axis a interpolated with Lanczos-3 at the centres of the
+ * source's lines (source_lines' coordinates: source line j sits at (j +
+ * 1/2) n / m - 1/2), the weights normalised; mask of the nearest line.
+ * The map holds the source's spectrum below m / (2 n) cycles per texel,
+ * where Lanczos-3 passes nearly all, so these are the source's lines up
+ * to the enlargement's own kernel, without the blend of the fractional
+ * phases a picked line (source_lines) carries (the WaterBottle's v under
+ * triangle 1.25x: 0.61 picked, 0.81 here).  Fails only out of memory.
+ */
+#define LANCZOS_TAPS 6
+
+static int interpolate_source(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+			      int a, const struct resampling_axis *ax, struct plane_src *out,
+			      float **buf, uint8_t **dmask, struct error *err)
+{
+	int w = planes[0].w, h = planes[0].h, n = a ? h : w, ch = planes[0].plane ? 1 : 3;
+	int m = ax->source, dw = a ? w : m, dh = a ? m : h, along = a ? w : h, i, j, c, k;
+	const float *src = planes[0].plane ? planes[0].plane : planes[0].xyz;
+
+	*buf = malloc((size_t)dw * (size_t)dh * (size_t)ch * sizeof(float));
+	*dmask = mask ? malloc((size_t)dw * (size_t)dh) : NULL;
+	if (!*buf || (mask && !*dmask)) {
+		free(*buf);
+		free(*dmask);
+		*buf = NULL;
+		*dmask = NULL;
+		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
+	}
+	for (j = 0; j < m; j++) {
+		double centre = (j + 0.5) * n / m - 0.5, wt[LANCZOS_TAPS], sum = 0.0;
+		int first = (int)floor(centre) - LANCZOS_TAPS / 2 + 1, line[LANCZOS_TAPS];
+		int nearest = plane_clampi((int)lround(centre), 0, n - 1);
+
+		for (k = 0; k < LANCZOS_TAPS; k++) {
+			wt[k] = lanczos3(centre - (first + k));
+			line[k] = plane_clampi(first + k, 0, n - 1);
+			sum += wt[k];
+		}
+		for (i = 0; i < along; i++) {
+			size_t to = a ? (size_t)j * (size_t)dw + (size_t)i : (size_t)i * (size_t)dw + (size_t)j;
+
+			for (c = 0; c < ch; c++) {
+				double v = 0.0;
+
+				for (k = 0; k < LANCZOS_TAPS; k++) {
+					size_t from = a ? (size_t)line[k] * (size_t)w + (size_t)i
+							: (size_t)i * (size_t)w + (size_t)line[k];
+
+					v += wt[k] * src[from * ch + c];
+				}
+				(*buf)[to * ch + c] = (float)(v / sum);
+			}
+			if (mask)
+				(*dmask)[to] = mask[a ? (size_t)nearest * (size_t)w + (size_t)i
+						      : (size_t)i * (size_t)w + (size_t)nearest];
+		}
+	}
+	for (i = 0; i < nplanes; i++) {
+		out[i] = planes[i];
+		out[i].plane = planes[i].plane ? *buf : NULL;
+		out[i].xyz = planes[i].plane ? NULL : *buf;
+		out[i].w = dw;
+		out[i].h = dh;
+	}
+	return 0;
+}
+
+/*
+ * What the source reads along each axis found enlarged (e_s, above): the
+ * map brought back along u, then v, where each was enlarged (replication:
+ * its picked lines, decimate; interpolation: interpolate_source), its
+ * blur part.  src[a] is 0 for an axis not enlarged, or when the source is
+ * too small or cannot be read (its mask's islands too small).  Fails only
+ * out of memory.
+ */
+static int source_reading(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+			  const struct resampling_result *rs, const char *what, double src[2],
+			  struct error *err)
+{
+	const struct resampling_axis *ax[2] = { &rs->u, &rs->v };
+	struct plane_src back[2][2];
+	const struct plane_src *cur = planes;
+	const uint8_t *cmask = mask;
+	float *buf[2] = { NULL, NULL };
+	uint8_t *bmask[2] = { NULL, NULL };
+	struct band_energy bands;
+	struct resampling_collect *rc = NULL;
+	struct resampling_result none;
+	struct error local = ERROR_INIT;
+	double blur[2];
+	int a, ret = -1;
+
+	src[0] = src[1] = 0.0;
+	for (a = 0; a < 2; a++)
+		if (ax[a]->detected && ax[a]->source < MIN_MAP_SIZE)
+			return 0;
+	for (a = 0; a < 2; a++) {
+		if (!ax[a]->detected)
+			continue;
+		if (ax[a]->nearest ? decimate(cur, nplanes, cmask, a, ax[a], back[a], &buf[a], &bmask[a], err)
+				   : interpolate_source(cur, nplanes, cmask, a, ax[a], back[a], &buf[a],
+							&bmask[a], err))
+			goto cleanup;
+		cur = back[a];
+		cmask = bmask[a];
+	}
+	ret = analyse(cur, nplanes, cmask, 0, 0, what, &bands, &rc, &none, blur, &local);
+	band_energy_release(&bands);
+	resampling_collect_free(rc);
+	if (ret && local.code == ERR_NOMEM) {
+		*err = local;
+		goto cleanup;
+	}
+	for (a = 0; a < 2 && !ret; a++)
+		src[a] = ax[a]->detected ? blur[a] : 0.0;
+	ret = 0;
+cleanup:
+	for (a = 0; a < 2; a++) {
+		free(buf[a]);
+		free(bmask[a]);
+	}
+	return ret;
+}
+
+/*
+ * The readings of the axes found enlarged: m / n, or e_s where the source
+ * reads less and under SOFT_SOURCE_MAX (above).  src[] is filled when
+ * asked (0 for an axis not enlarged or not asked); the source's band pass
+ * runs only when an axis's map reading over m / n leaves the rule a
+ * chance (a replication's always: its steps lift that reading).
+ */
+static int enlarged_readings(const struct plane_src *planes, int nplanes, const uint8_t *mask,
+			     const struct resampling_result *rs, const double blur[2],
+			     const char *what, double read[2], double src[2], struct error *err)
+{
+	const struct resampling_axis *ax[2] = { &rs->u, &rs->v };
+	int a, ask = 0;
+
+	src[0] = src[1] = 0.0;
+	for (a = 0; a < 2; a++) {
+		double r = ax[a]->resolution;
+
+		read[a] = ax[a]->detected ? r : blur[a];
+		ask |= ax[a]->detected && (getenv("LT_ES_ALWAYS") || ax[a]->nearest || blur[a] / r < fmin(r, SOFT_SOURCE_MAX));
+	}
+	if (!ask || source_reading(planes, nplanes, mask, rs, what, src, err))
+		return ask ? -1 : 0;
+	for (a = 0; a < 2; a++) {
+		double r = ax[a]->resolution, g;
+
+		if (!ax[a]->detected || !(src[a] > 0.0))
+			continue;
+		g = ax[a]->nearest ? src[a] : fmax(src[a], blur[a] / r);
+		if (g < fmin(r, SOFT_SOURCE_MAX))
+			read[a] = src[a];
+	}
+	return 0;
+}
+
 static int sharpness_of_planes(const struct plane_src *planes, int nplanes, const uint8_t *mask,
 			       int tile, const char *what, struct sharpness_result *out,
 			       struct sharpness_tiles *tiles, struct error *err)
@@ -601,7 +806,7 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	struct band_energy bands;
 	struct resampling_collect *rc = NULL;
 	struct resampling_result rs;
-	double blur[2];
+	double blur[2], read[2], src[2];
 	int a, b, done, ret = -1;
 
 	if (analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, err))
@@ -643,12 +848,14 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 		if (done && (only_dec || dec > blur[a]))
 			blur[a] = dec;
 	}
+	if (enlarged_readings(planes, nplanes, mask, &rs, blur, what, read, src, err))
+		goto cleanup;
 	out->nbands = bands.nbands;
 	for (b = 0; b < BAND_MAX; b++)
 		out->band_energy[b] = b < bands.nbands ? bands.energy[b] : 0.0;
 	out->blockiness = bands.blockiness;
-	set_axis(out, 0, &rs.u, blur[0]);
-	set_axis(out, 1, &rs.v, blur[1]);
+	set_axis(out, 0, &rs.u, blur[0], read[0], src[0]);
+	set_axis(out, 1, &rs.v, blur[1], read[1], src[1]);
 	out->effective_resolution = fmin(out->effective_resolution_uv[0], out->effective_resolution_uv[1]);
 	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, tiles, err))
 		goto cleanup;
