@@ -160,12 +160,6 @@ static void table(const struct image *c, int is_normal, int v_only)
 			if (!measure(p, crop, crop, is_normal, &r)) {
 				const char *mu = mark(r.effective_resolution_uv[0], tu);
 				const char *mv = mark(r.effective_resolution_uv[1], truth);
-
-				if (getenv("LT_ES_DUMP"))
-					fprintf(stderr, "ES %s %s x%.2f %s u %d %.3f %.3f v %d %.3f %.3f B %.3f %.3f\n",
-						is_normal ? "N" : "C", filters[f], factors[k], v_only ? "vonly" : "both",
-						r.axis[0].resampled, r.effective_resolution_uv[0], r.axis[0].source_resolution,
-						r.axis[1].resampled, r.effective_resolution_uv[1], r.axis[1].source_resolution, r.axis[0].blur_resolution, r.axis[1].blur_resolution);
 				const char *cu = mark(r.effective_resolution_uv[0],
 						      v_only ? tu : fmin(truth, original_uv[0]));
 				const char *cv = mark(r.effective_resolution_uv[1],

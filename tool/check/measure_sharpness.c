@@ -604,31 +604,39 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
  * little read sharper than itself: sergei's face.tga (256, 0.639 / 0.645,
  * under the face-diffuse rule's 0.65) enlarged 1.25x by triangle,
  * Catmull-Rom or Lanczos-3 read 0.801 / 0.801 and passed.  Its content
- * cannot read sharper than the source does, so the axis reads the smaller
- * of m / n and e_s, what the source reads along it.  That is the bench's
- * convention too (tests/bench/resolution.c: the content's truth, min(1 /
- * f, what the original reads)): the blur part reads a soft map alike at
+ * cannot read sharper than its source, so where the source reads clearly
+ * less than m / n the axis reads the source's reading, e_s.  That is the
+ * bench's convention (tests/bench/resolution.c: the content's truth, min(1
+ * / f, what the original reads)): the blur part reads a soft map alike at
  * every scale (face.tga's Lanczos-3 reductions to 205, 171, 128 and 85
- * lines read 0.61 to 0.67), so the physical e_s m / n (0.52 for 0.64 at
- * 1.25x) would read it softer than its content, and was dropped.
+ * lines, picked back from their nearest enlargements, read 0.59 to 0.67),
+ * so the physical e_s m / n (0.52 for 0.64 at 1.25x) would read it softer
+ * than its content, and is not used.
  *
- * e_s is read on the source brought back along every axis found
- * enlarged (source_map), the larger of that and the blur part on the map
- * over m / n for an interpolation: both read a sharp source low (the
- * kernel's droop near the source Nyquist; the WaterBottle's 256 crop under
- * triangle 1.25x: 0.62 on the source's centres, 0.81 on the map), a soft
- * one as soft as it is (face.tga 0.54 to 0.69 at 1.25x).  A replication's
- * picked lines are the source's exactly, and its steps lift the map's own
- * bands (face.tga nearest 1.25x: 0.87 of m / n): the picked lines alone.
- * Measured on the bench's 256 and 1024 crops (docs/measurements.md, "A
- * soft source, enlarged (issue 9.1)"): the sharp maps' e_s at 1.25x at
- * least 0.81, face.tga's at most 0.69; at 1.5x and up the sharp maps' is
- * above m / n, where the rule cannot move them.  The rule acts only under
- * SOFT_SOURCE_MAX, between the two (their geometric middle, 0.75).
+ * e_s: the blur part of the source brought back along every axis found
+ * enlarged (source_reading) and, for an interpolation, the blur part on
+ * the map over m / n, whichever is larger.  Both read a sharp source
+ * low through the kernel's droop below the source's Nyquist (the
+ * WaterBottle's 256 crop under Mitchell 1.25x along u: 0.67 on the source,
+ * 0.81 on the map), a soft one near what it reads (face.tga under
+ * Lanczos-3 1.25x: 0.64 on the source, 0.67 on the map, for 0.64).  The
+ * source alone is the closer reading of a soft map under a sharp kernel,
+ * but reads the droop of triangle, Mitchell and Blackman-Harris as lost
+ * content (face.tga's 1.5x: 0.51 to 0.54, the larger one 0.59 to 0.60):
+ * 9 readings of the bench's that were within 10% of the content's truth
+ * were no longer, so the larger is read.  A
+ * replication's picked lines are the source's exactly, and its steps lift
+ * the map's own bands (face.tga nearest 1.25x: 0.87 of m / n): the picked
+ * lines alone.  Measured on the bench's crops (docs/measurements.md, "A
+ * soft source, enlarged (issue 9.1)"): on every enlargement of the sharp
+ * maps e_s is at least 1.008 m / n at 256 (the WaterBottle, Mitchell 1.25x
+ * u) and 1.035 m / n at 1024; face.tga's at 1.25x 0.67 to 0.86 m / n.
+ * The rule acts under SOFT_SOURCE_SHARE of m / n, 6% under the sharp
+ * maps' lowest, so it moves no reading by less than 5%.
  */
-#define SOFT_SOURCE_MAX 0.75
+#define SOFT_SOURCE_SHARE 0.95
 
-/* Lanczos-3, the windowed sinc sinc(x) sinc(x / 3) (Duchon 1979), x in texels. */
+/* Lanczos-3, the windowed sinc sinc(x) sinc(x / 3) (Duchon 1979; as core/resample.c), x in texels. */
 static double lanczos3(double x)
 {
 	double px = 3.14159265358979323846 * x;
@@ -765,11 +773,13 @@ cleanup:
 }
 
 /*
- * The readings of the axes found enlarged: m / n, or e_s where the source
- * reads less and under SOFT_SOURCE_MAX (above).  src[] is filled when
- * asked (0 for an axis not enlarged or not asked); the source's band pass
- * runs only when an axis's map reading over m / n leaves the rule a
- * chance (a replication's always: its steps lift that reading).
+ * The readings of the axes found enlarged: m / n, or e_s where that is
+ * under SOFT_SOURCE_SHARE of it (above); read[] the axes' readings (the
+ * blur part for an axis not enlarged), src[] e_s (0 for an axis not
+ * enlarged or not asked).  The source's band pass runs only when an
+ * axis's map reading over m / n leaves the rule a chance (a
+ * replication's always: its steps lift that reading).  Fails only out of
+ * memory.
  */
 static int enlarged_readings(const struct plane_src *planes, int nplanes, const uint8_t *mask,
 			     const struct resampling_result *rs, const double blur[2],
@@ -783,7 +793,7 @@ static int enlarged_readings(const struct plane_src *planes, int nplanes, const 
 		double r = ax[a]->resolution;
 
 		read[a] = ax[a]->detected ? r : blur[a];
-		ask |= ax[a]->detected && (getenv("LT_ES_ALWAYS") || ax[a]->nearest || blur[a] / r < fmin(r, SOFT_SOURCE_MAX));
+		ask |= ax[a]->detected && (ax[a]->nearest || blur[a] / r < SOFT_SOURCE_SHARE * r);
 	}
 	if (!ask || source_reading(planes, nplanes, mask, rs, what, src, err))
 		return ask ? -1 : 0;
@@ -793,8 +803,9 @@ static int enlarged_readings(const struct plane_src *planes, int nplanes, const 
 		if (!ax[a]->detected || !(src[a] > 0.0))
 			continue;
 		g = ax[a]->nearest ? src[a] : fmax(src[a], blur[a] / r);
-		if (g < fmin(r, SOFT_SOURCE_MAX))
-			read[a] = src[a];
+		src[a] = g;
+		if (g < SOFT_SOURCE_SHARE * r)
+			read[a] = g;
 	}
 	return 0;
 }
