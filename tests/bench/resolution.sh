@@ -7,7 +7,8 @@
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
 # both axes), and the same of the normal map apart; then three 2048 maps
 # as check reads them (an original, a v-only and a both-axes enlargement)
-# and the Lee tangent map enlarged 1.25x by Mitchell, with the sharpness
+# and the Lee tangent map enlarged 1.25x by Mitchell, and sergei's
+# face.tga enlarged 1.25x by Lanczos-3 and triangle, with the sharpness
 # measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
@@ -77,7 +78,17 @@ oiiotool "$HEAD" --resize 2048x2048 -o "$W/full/head_col_2x_diffuse.png" || benc
 # (weak_mirror_agrees; docs/measurements.md, issue 9.1) reads it 0.80 / 0.74.
 oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 1024x1024 -d uint8 \
 	-o "$W/full/head_tangent_m125_normal.png" || bench_die "oiiotool failed"
-FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal"
+# sergei's face.tga (256, a soft original, flagged) enlarged 1.25x by
+# Lanczos-3 and triangle: an axis found enlarged reads what its source
+# reads when that is clearly less than m / n (measure_sharpness.c,
+# SOFT_SOURCE_SHARE; docs/measurements.md, "A soft source, enlarged").
+FACE=$DATA/openarena-sergei/original/face.tga
+oiiotool "$FACE" --resize:filter=lanczos3 320x320 -o "$W/full/head_face_l125_diffuse.png" ||
+	bench_die "oiiotool failed"
+oiiotool "$FACE" --resize:filter=triangle 320x320 -o "$W/full/head_face_t125_diffuse.png" ||
+	bench_die "oiiotool failed"
+FULL="head_bottle_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal
+head_face_l125_diffuse head_face_t125_diffuse"
 for m in $FULL; do
 	: >"$W/full/$m.all" && : >"$W/full/$m.off"
 done
@@ -122,6 +133,7 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo "    oiiotool Map-COL.jpg --resize 2048x2048 -o head_col_2x_diffuse.png"
 	echo "    oiiotool Infinite-Level_02_Tangent_SmoothUV.jpg --resize:filter=lanczos3 819x819 \\"
 	echo "        --resize:filter=mitchell 1024x1024 -d uint8 -o head_tangent_m125_normal.png"
+	echo "    oiiotool face.tga --resize:filter=lanczos3 320x320 -o head_face_l125_diffuse.png   # and triangle: _t125"
 	echo
 	echo "| map | reading | sharpness CPU, s |"
 	echo "|---|---|---:|"
