@@ -569,7 +569,10 @@ static void v_only_reads_u_as_the_source(void)
  * v's frequencies, scaled as the reference octave (measured and dropped,
  * docs/measurements.md "The u droop of soft maps"), read these 0.3% to 11%
  * sharper than the source, since an isotropic blur dims the upper half of
- * v's frequencies as a blend does.
+ * v's frequencies as a blend does.  v reads within 10% of its content's
+ * truth, min(m / n, what the source reads along v): sigma 1.5 at 1.5x
+ * holds less than m / n (its source reads v 0.577 for 0.668) and reads
+ * 0.56 to 0.59 (measure_sharpness.c, SOFT_SOURCE_SHARE; before, 0.668).
  */
 static void v_only_blend_reads_u_as_the_source(void)
 {
@@ -590,6 +593,7 @@ static void v_only_blend_reads_u_as_the_source(void)
 		for (f = 0; f < 4; f++)
 			for (k = 1; k < 4; k++) {
 				int m = (int)lround(CROP / factors[k]), rc;
+				double truth_v;
 
 				CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
 				rc = kept_axis_pass(&small, fs[f], &pass, &err);
@@ -600,12 +604,13 @@ static void v_only_blend_reads_u_as_the_source(void)
 					image_release(&pass);
 				CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
 				CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
-				printf("  white noise, sigma %.1f, %s x%.1f in v: u %.3f (source %.3f), v %.3f\n",
-				       sig[s], fs[f], factors[k], r.effective_resolution_uv[0],
-				       r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+				truth_v = fmin((double)m / CROP, r0.effective_resolution_uv[1]);
+				printf("  white noise, sigma %.1f, %s x%.1f in v: u %.3f (source %.3f), v %.3f "
+				       "(truth %.3f)\n", sig[s], fs[f], factors[k], r.effective_resolution_uv[0],
+				       r0.effective_resolution_uv[0], r.effective_resolution_uv[1], truth_v);
 				CHECK(fabs(r.effective_resolution_uv[0] / r0.effective_resolution_uv[0] - 1.0) <=
 				      0.05);
-				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+				CHECK(within(r.effective_resolution_uv[1], truth_v));
 				image_release(&small);
 				image_release(&up);
 			}
