@@ -18,7 +18,9 @@
 # found enlarged, which).  The truth of an enlarged axis is 1 / factor, so
 # a map whose original already reads soft (photos with depth of field,
 # soft paintings) misses cells by its own softness: the table shows what
-# its original reads next to the count.
+# its original reads next to the count, and the count against the
+# content's truth (min(1 / factor, what the original reads along the
+# axis); resolution.c).
 #
 #   sh tests/bench/resolution_heldout.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -88,7 +90,8 @@ summary() {
 	echo "$1" | awk -v s="$S/" 'FNR == NR { sub(s, ""); path[++n] = $0; next }
 		/^#### / { i++; orig = $0; sub(/.*the original reads /, "", orig); sub(/\).*/, "", orig)
 			   crop = $0; sub(/.*centre /, "", crop); sub(/;.*/, "", crop) }
-		/readings \(u and v apart\) of this map outside/ { printf "| %s | %s | %s | %s |\n", path[i], crop, orig, $1 }' \
+		/readings \(u and v apart\) of this map outside/ { c = $0; sub(/.*\(/, "", c); sub(/ of the content.*/, "", c)
+			   printf "| %s | %s | %s | %s | %s |\n", path[i], crop, orig, $1, c }' \
 		- "$2"
 }
 # The sweep's crops found enlarged, named by path: its lines for a map
@@ -109,7 +112,8 @@ found() {
 	echo "sources were found and fixed. *Validate*: 18 maps nobody looked at until the rules"
 	echo "were final. Per map, the centre 256 crop's confusion table (as in \`## resolution\`:"
 	echo "6 filters x 5 factors, both axes and v only, truth 1 / factor) summarised as the"
-	echo "readings off of 120; then the originals sweep. $((t1 - t0)) s; commands:"
+	echo "readings off of 120, and against the content's truth (an enlarged axis: min(1 /"
+	echo "factor, what the original reads along it)); then the originals sweep. $((t1 - t0)) s; commands:"
 	echo
 	echo "    build/bench/resolution 256 MAP ...      # tests/bench/resolution_heldout.sh"
 	echo "    build/bench/resolution sweep MAP ..."
@@ -118,8 +122,8 @@ found() {
 		echo
 		if [ $set = TUNE ]; then echo "### Tune"; else echo "### Validate"; fi
 		echo
-		echo "| map (below /usr/share) | crop | the original reads (u / v) | readings off of 120 |"
-		echo "|---|---|---|---:|"
+		echo "| map (below /usr/share) | crop | the original reads (u / v) | readings off of 120 | against the content's truth |"
+		echo "|---|---|---|---:|---:|"
 		summary "$maps" "$W/$set.table.md"
 		echo
 		grep 'enlargement cells outside' "$W/$set.table.md" || true
