@@ -12,7 +12,10 @@
  * (source_lines): its candidates in tiles of them
  * (confirm_across), its blur part on the map decimated to them
  * (blur_decimated; with candidates of its own, the larger of that and
- * across_enlarged), so the copies the enlargement made cannot vote.
+ * across_enlarged), so the copies the enlargement made cannot vote.  An
+ * axis found enlarged reads m / n, or what its source reads where that
+ * is clearly less (enlarged_readings): an enlargement never reads
+ * sharper than the content it holds.
  */
 #include <math.h>
 #include <stddef.h>
@@ -624,19 +627,19 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
  * but reads the droop of triangle, Mitchell and Blackman-Harris as lost
  * content (face.tga's 1.5x: 0.51 to 0.54, the larger one 0.59 to 0.60):
  * 9 readings of the bench's that were within 10% of the content's truth
- * were no longer, so the larger is read.  A
- * replication's picked lines are the source's exactly, and its steps lift
- * the map's own bands (face.tga nearest 1.25x: 0.87 of m / n): the picked
- * lines alone.  Measured on the bench's crops (docs/measurements.md, "A
- * soft source, enlarged (issue 9.1)"): on every enlargement of the sharp
- * maps e_s is at least 1.008 m / n at 256 (the WaterBottle, Mitchell 1.25x
- * u) and 1.035 m / n at 1024; face.tga's at 1.25x 0.67 to 0.86 m / n.
+ * were no longer, so the larger is read.  A replication's picked lines
+ * are the source's exactly, and its steps lift the map's own bands
+ * (face.tga nearest 1.25x: 0.87 of m / n): the picked lines alone.
+ * Measured on the bench's crops (docs/measurements.md, "A soft source,
+ * enlarged (issue 9.1)"): on every enlargement of the sharp maps e_s is
+ * at least 1.008 m / n at 256 (the WaterBottle, Mitchell 1.25x u) and
+ * 1.035 m / n at 1024; face.tga's at 1.25x 0.67 to 0.86 m / n.
  * The rule acts under SOFT_SOURCE_SHARE of m / n, 6% under the sharp
  * maps' lowest, so it moves no reading by less than 5%.
  */
 #define SOFT_SOURCE_SHARE 0.95
 
-/* Lanczos-3, the windowed sinc sinc(x) sinc(x / 3) (Duchon 1979; as core/resample.c), x in texels. */
+/* Lanczos-3, sinc(x) sinc(x / 3) (Duchon 1979; as core/resample.c), x in texels. */
 static double lanczos3(double x)
 {
 	double px = 3.14159265358979323846 * x;
