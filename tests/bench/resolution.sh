@@ -7,8 +7,9 @@
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
 # both axes), and the same of the normal map apart; then four 2048 maps
 # as check reads them (an original, it blurred, a v-only and a both-axes
-# enlargement) and the Lee tangent map enlarged 1.25x by Mitchell, with
-# the sharpness measure's CPU.
+# enlargement), the Lee tangent map enlarged 1.25x by Mitchell, and
+# sergei's face.tga enlarged 1.25x by Lanczos-3 and triangle, with the
+# sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
 set -eu
@@ -82,7 +83,17 @@ oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 10
 # compared (resampling_in_phase; docs/measurements.md, "Long straight
 # edges", issue 9.1): the cost of that rule.
 oiiotool "$BOTTLE" --blur 9x9 -o "$W/full/head_bottle_blur_diffuse.png" || bench_die "oiiotool failed"
-FULL="head_bottle_diffuse head_bottle_blur_diffuse head_bottle_v2_diffuse head_col_2x_diffuse head_tangent_m125_normal"
+# sergei's face.tga (256, a soft original, flagged) enlarged 1.25x by
+# Lanczos-3 and triangle: an axis found enlarged reads what its source
+# reads when that is clearly less than m / n (measure_sharpness.c,
+# SOFT_SOURCE_SHARE; docs/measurements.md, "A soft source, enlarged").
+FACE=$DATA/openarena-sergei/original/face.tga
+oiiotool "$FACE" --resize:filter=lanczos3 320x320 -o "$W/full/head_face_l125_diffuse.png" ||
+	bench_die "oiiotool failed"
+oiiotool "$FACE" --resize:filter=triangle 320x320 -o "$W/full/head_face_t125_diffuse.png" ||
+	bench_die "oiiotool failed"
+FULL="head_bottle_diffuse head_bottle_blur_diffuse head_bottle_v2_diffuse head_col_2x_diffuse
+head_tangent_m125_normal head_face_l125_diffuse head_face_t125_diffuse"
 for m in $FULL; do
 	: >"$W/full/$m.all" && : >"$W/full/$m.off"
 done
@@ -128,6 +139,7 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo "    oiiotool Map-COL.jpg --resize 2048x2048 -o head_col_2x_diffuse.png"
 	echo "    oiiotool Infinite-Level_02_Tangent_SmoothUV.jpg --resize:filter=lanczos3 819x819 \\"
 	echo "        --resize:filter=mitchell 1024x1024 -d uint8 -o head_tangent_m125_normal.png"
+	echo "    oiiotool face.tga --resize:filter=lanczos3 320x320 -o head_face_l125_diffuse.png   # and triangle: _t125"
 	echo
 	echo "| map | reading | sharpness CPU, s |"
 	echo "|---|---|---:|"

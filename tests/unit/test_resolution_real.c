@@ -569,7 +569,10 @@ static void v_only_reads_u_as_the_source(void)
  * v's frequencies, scaled as the reference octave (measured and dropped,
  * docs/measurements.md "The u droop of soft maps"), read these 0.3% to 11%
  * sharper than the source, since an isotropic blur dims the upper half of
- * v's frequencies as a blend does.
+ * v's frequencies as a blend does.  v reads within 10% of its content's
+ * truth, min(m / n, what the source reads along v): sigma 1.5 at 1.5x
+ * holds less than m / n (its source reads v 0.577 for 0.668) and reads
+ * 0.56 to 0.59 (measure_sharpness.c, SOFT_SOURCE_SHARE; before, 0.668).
  */
 static void v_only_blend_reads_u_as_the_source(void)
 {
@@ -590,6 +593,7 @@ static void v_only_blend_reads_u_as_the_source(void)
 		for (f = 0; f < 4; f++)
 			for (k = 1; k < 4; k++) {
 				int m = (int)lround(CROP / factors[k]), rc;
+				double truth_v;
 
 				CHECK_OK(image_resize(&src, CROP, m, "lanczos3", &small, &err), &err);
 				rc = kept_axis_pass(&small, fs[f], &pass, &err);
@@ -600,12 +604,13 @@ static void v_only_blend_reads_u_as_the_source(void)
 					image_release(&pass);
 				CHECK_OK(image_resize(&small, CROP, CROP, fs[f], &up, &err), &err);
 				CHECK_OK(measure_sharpness(up.data, CROP, CROP, NULL, &r, &err), &err);
-				printf("  white noise, sigma %.1f, %s x%.1f in v: u %.3f (source %.3f), v %.3f\n",
-				       sig[s], fs[f], factors[k], r.effective_resolution_uv[0],
-				       r0.effective_resolution_uv[0], r.effective_resolution_uv[1]);
+				truth_v = fmin((double)m / CROP, r0.effective_resolution_uv[1]);
+				printf("  white noise, sigma %.1f, %s x%.1f in v: u %.3f (source %.3f), v %.3f "
+				       "(truth %.3f)\n", sig[s], fs[f], factors[k], r.effective_resolution_uv[0],
+				       r0.effective_resolution_uv[0], r.effective_resolution_uv[1], truth_v);
 				CHECK(fabs(r.effective_resolution_uv[0] / r0.effective_resolution_uv[0] - 1.0) <=
 				      0.05);
-				CHECK(within(r.effective_resolution_uv[1], (double)m / CROP));
+				CHECK(within(r.effective_resolution_uv[1], truth_v));
 				image_release(&small);
 				image_release(&up);
 			}
@@ -1234,6 +1239,96 @@ static void weak_rule_not_at_the_jpeg_grid(void)
 	free(b);
 }
 
+/*
+ * A soft source, enlarged (issue 9.1): the axes read what the source
+ * reads, not m / n.  sergei's face.tga (256, flagged by the face-diffuse
+ * rule) enlarged 1.25x to 320 by Lanczos-3 and triangle (OpenImageIO, in
+ * the stored values, saved to 8 bits): before, both axes were found
+ * enlarged and read 0.8, and the maps passed.  Lanczos-3's reads within
+ * 10% of what the original reads (the issue's tolerance; measured 0.693
+ * for 0.639: the rule reads the larger of two estimates, measure_sharpness.c,
+ * SOFT_SOURCE_SHARE, so it stays over the face limit); triangle's, whose
+ * kernel dims the source's top octave too, reads under the face limit
+ * (0.550) and is flagged, as the original is.
+ */
+static void soft_face_enlarged(void)
+{
+	static const char *const fs[] = { "lanczos3", "triangle" };
+	struct image face = { 0 }, up = { 0 };
+	struct error err = ERROR_INIT;
+	struct sharpness_result r0, r;
+	int f;
+
+	if (!crop_sized("openarena-sergei/original/face.tga", 0, 0, 256, &face))
+		TEST_SKIP("no sergei face.tga in %s", test_data_dir());
+	if (measure_stored(&face, 0, &r0))
+		goto done;
+	CHECK(r0.effective_resolution < MIN_RESOLUTION);
+	for (f = 0; f < 2; f++) {
+		CHECK_OK(image_resize(&face, 320, 320, fs[f], &up, &err), &err);
+		to_8bit(&up);
+		if (!measure_stored(&up, 0, &r)) {
+			printf("  face.tga %s 1.25x: %.3f (u %.3f%s, v %.3f%s), original %.3f\n", fs[f],
+			       r.effective_resolution, r.effective_resolution_uv[0],
+			       r.axis[0].resampled ? " enlarged" : "", r.effective_resolution_uv[1],
+			       r.axis[1].resampled ? " enlarged" : "", r0.effective_resolution);
+			CHECK(r.axis[0].resampled && r.axis[1].resampled);
+			if (f == 0)
+				CHECK(within(r.effective_resolution, r0.effective_resolution));
+			else
+				CHECK(r.effective_resolution < MIN_RESOLUTION);
+		}
+		image_release(&up);
+	}
+done:
+	image_release(&face);
+}
+
+/*
+ * The same on a synthetic soft map, with the project's own resampler in
+ * float: white noise blurred with sigma 0.9 enlarged 1.25x (reading
+ * 0.637 / 0.642 at its own size, measured) and with sigma 1 enlarged 1.5x
+ * (0.581 / 0.584) by Lanczos-3 is found enlarged along both axes, and
+ * each axis reads within 10% of what the source reads along it (the
+ * issue's tolerance), not the m / n (0.8, 0.67) it read before.  (Sigma 1
+ * at 1.25x is not found enlarged: its blur part reads it, 0.521.)
+ */
+static void soft_noise_enlarged(void)
+{
+	static const int sizes[] = { 320, 384 };
+	static const double sigmas[] = { 0.9, 1.0 };
+	struct error err = ERROR_INIT;
+	struct sharpness_result r0, r;
+	float *noise = malloc((size_t)CROP * CROP * sizeof(float));
+	float *soft = malloc((size_t)CROP * CROP * sizeof(float));
+	size_t i;
+	int k, a;
+
+	for (i = 0; i < (size_t)CROP * CROP; i++)
+		noise[i] = noise_at((uint32_t)i);
+	for (k = 0; k < 2; k++) {
+		int n = sizes[k];
+		float *up = malloc((size_t)n * n * sizeof(float));
+
+		gaussian_blur(noise, soft, CROP, CROP, sigmas[k]);
+		CHECK_OK(measure_sharpness(soft, CROP, CROP, NULL, &r0, &err), &err);
+		CHECK_OK(resample_plane(soft, CROP, CROP, up, n, n, RESAMPLE_LANCZOS3, &err), &err);
+		CHECK_OK(measure_sharpness(up, n, n, NULL, &r, &err), &err);
+		printf("  white noise, sigma %.1f, x%.2f: u %.3f v %.3f (source %.3f / %.3f, m / n %.3f)\n",
+		       sigmas[k], (double)n / CROP, r.effective_resolution_uv[0],
+		       r.effective_resolution_uv[1], r0.effective_resolution_uv[0],
+		       r0.effective_resolution_uv[1], (double)CROP / n);
+		for (a = 0; a < 2; a++) {
+			CHECK(!r0.axis[a].resampled);
+			CHECK(r.axis[a].resampled && r.axis[a].source == CROP);
+			CHECK(within(r.effective_resolution_uv[a], r0.effective_resolution_uv[a]));
+		}
+		free(up);
+	}
+	free(noise);
+	free(soft);
+}
+
 int main(int argc, char **argv)
 {
 	struct error err = ERROR_INIT;
@@ -1273,6 +1368,8 @@ int main(int argc, char **argv)
 			T(tangent_map_jpeg_grid),
 			T(lee_tangent_1024_non_interpolating),
 			T(weak_rule_not_at_the_jpeg_grid),
+			T(soft_face_enlarged),
+			T(soft_noise_enlarged),
 		};
 
 		ret = test_main("resolution_real", cases, (int)(sizeof(cases) / sizeof(cases[0])), argc, argv);
