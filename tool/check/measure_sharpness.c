@@ -25,6 +25,7 @@
 #include "check/measure.h"
 #include "check/plane_src.h"
 #include "check/resampling.h"
+#include "core/resample.h"
 
 #define MIN_MAP_SIZE 64		/* three levels of at least BAND_MIN_LEVEL_SIZE */
 
@@ -678,17 +679,6 @@ static int blur_decimated(const struct plane_src *planes, int nplanes, const uin
  */
 #define SOFT_SOURCE_SHARE 0.95
 
-/* Lanczos-3, sinc(x) sinc(x / 3) (Duchon 1979; as core/resample.c), x in texels. */
-static double lanczos3(double x)
-{
-	double px = 3.14159265358979323846 * x;
-
-	x = fabs(x);
-	if (x < 1e-9)
-		return 1.0;
-	return x < 3.0 ? 3.0 * sin(px) * sin(px / 3.0) / (px * px) : 0.0;
-}
-
 /*
  * The map along axis a interpolated with Lanczos-3 at the centres of the
  * source's lines (source_lines' coordinates: source line j sits at (j +
@@ -724,7 +714,7 @@ static int interpolate_source(const struct plane_src *planes, int nplanes, const
 		int nearest = plane_clampi((int)lround(centre), 0, n - 1);
 
 		for (k = 0; k < LANCZOS_TAPS; k++) {
-			wt[k] = lanczos3(centre - (first + k));
+			wt[k] = resample_filter_eval(RESAMPLE_LANCZOS3, centre - (first + k));
 			line[k] = plane_clampi(first + k, 0, n - 1);
 			sum += wt[k];
 		}

@@ -24,7 +24,7 @@ static double sinc(double x)
 	return sin(x) / x;
 }
 
-static double filter_eval(enum resample_filter f, double x)
+double resample_filter_eval(enum resample_filter f, double x)
 {
 	x = fabs(x);
 	switch (f) {
@@ -71,7 +71,7 @@ static int axis_build(struct axis_weights *a, int src, int dst, enum resample_fi
 		double sum = 0.0;
 
 		for (t = 0; t < a->taps; t++) {
-			w[t] = (float)filter_eval(f, (first + t - centre) / widen);
+			w[t] = (float)resample_filter_eval(f, (first + t - centre) / widen);
 			sum += w[t];
 		}
 		for (t = 0; t < a->taps; t++)

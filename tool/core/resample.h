@@ -17,6 +17,9 @@ enum resample_filter {
 	RESAMPLE_LANCZOS3	/* windowed sinc, radius 3: sharp, may overshoot */
 };
 
+/* The filter's weight at x texels from the sample (unnormalised). */
+double resample_filter_eval(enum resample_filter f, double x);
+
 /* src is sw x sh, dst dw x dh, both row-major single-channel. */
 int resample_plane(const float *src, int sw, int sh, float *dst, int dw, int dh,
 		   enum resample_filter filter, struct error *err);
