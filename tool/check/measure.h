@@ -63,6 +63,8 @@ struct sharpness_axis {
 	double score;		/* resampling evidence: share of DCT sign inversions, -1..1 */
 	double blur_resolution;	/* what the band energies alone read */
 	double source_resolution;	/* enlarged: what its source reads along it (0: not asked) */
+	int no_detail;		/* its top octaves hold no more than the rounding noise: not measured */
+	double over_rounding;	/* the larger of those octaves over its rounding floor (0: none given) */
 };
 
 struct sharpness_result {
@@ -98,6 +100,20 @@ int measure_normal_sharpness_tiles(const float *xyz, int w, int h, const uint8_t
 				   struct sharpness_result *out, struct sharpness_tiles *tiles,
 				   struct error *err);
 void sharpness_tiles_release(struct sharpness_tiles *t);	/* NULL-safe, idempotent */
+
+/*
+ * The same for a map stored in code values whose rounding adds 'rounding'
+ * to each texel's variance (rounding_noise.h; 0: none known, as above).
+ * An axis the blur part reads whose top two octaves hold no more than
+ * NOISE_MARGIN times what that noise puts there has no detail to measure
+ * (issue 9.1, docs/measurements.md, "Detail under the 8-bit noise"): its
+ * no_detail is set and its effective_resolution_uv NAN, and
+ * effective_resolution is the other axis's (NAN when neither is
+ * measured); its tiles alike are NAN.  'tiles' may be NULL (tile unused).
+ */
+int measure_sharpness_rounded(const float *lum, int w, int h, const uint8_t *mask, int tile,
+			      double rounding, struct sharpness_result *out,
+			      struct sharpness_tiles *tiles, struct error *err);
 
 /*
  * Normal map detail strength: RMS of the finest octave's slope (x/z, y/z of

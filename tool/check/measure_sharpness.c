@@ -25,6 +25,7 @@
 #include "check/measure.h"
 #include "check/plane_src.h"
 #include "check/resampling.h"
+#include "check/rounding_noise.h"
 #include "core/resample.h"
 
 #define MIN_MAP_SIZE 64		/* three levels of at least BAND_MIN_LEVEL_SIZE */
@@ -92,6 +93,44 @@ static double across_enlarged(const double *e, int nbands, double r)
 	return blur_resolution(c, nbands);
 }
 
+/*
+ * Detail under the rounding noise (issue 9.1).  A map stored in 8 bits
+ * carries its rounding's white noise (rounding_noise.h), whose energy per
+ * octave rises with frequency (each octave spans twice the frequencies of
+ * the one below): once the content's top octaves are below it, they hold
+ * that noise and blur_resolution reads the map sharp, whatever it holds
+ * (a smooth sky enlarged 4x by triangle read 0.996 for 0.25).  Such an
+ * axis has no detail to measure.  Its top octaves (those blur_resolution
+ * always judges, 0 and 1) are compared with what the rounding puts there,
+ * rounding * rounding_noise_axis_share(b); across an axis found enlarged
+ * by 1 / r they are first lifted by across_enlarged's share min(1, 2^b r)
+ * (the noise, added after the enlargement, is not cut, so that lift only
+ * overstates the content: it never makes an axis not measured).  An axis
+ * not measured holds at most NOISE_MARGIN times the noise in both.
+ * Measured (docs/measurements.md, "Detail under the 8-bit noise"): the
+ * held-out skies' enlargements, which read sharp, up to ...; the bench's
+ * six maps' cells at least ....
+ */
+#define NOISE_MARGIN 2.0
+
+/* The larger of the top two octaves' energies over their rounding floor (0: none given). */
+static double over_rounding(const double *e, int nbands, double rounding,
+			    const struct resampling_axis *other, int share_2d)
+{
+	double most = 0.0;
+	int b;
+
+	if (!(rounding > 0.0))
+		return 0.0;
+	for (b = 0; b < REFERENCE_BAND && b < nbands; b++) {
+		double keep = other && other->detected ? fmin(1.0, ldexp(other->resolution, b)) : 1.0;
+		double share = share_2d ? rounding_noise_share(b) : rounding_noise_axis_share(b);
+
+		most = fmax(most, e[b] / keep / (rounding * share));
+	}
+	return most;
+}
+
 /* -- entry points ------------------------------------------------------ */
 
 static int check_plane_args(const void *p, int w, int h, int tile, const char *what,
@@ -140,11 +179,12 @@ static void set_axis(struct sharpness_result *out, int a, const struct resamplin
 
 /*
  * Tile t reads, per axis, the map's resampling where it shows it, else its
- * own blur (its 2-D band energies: a tile is too small to split by axis).
+ * own blur (its 2-D band energies: a tile is too small to split by axis),
+ * NAN where those hold no more than the rounding noise (over_rounding).
  */
 static int tile_readings(const struct plane_src *plane0, const uint8_t *mask,
 			 const struct resampling_result *rs, const struct band_energy *bands,
-			 struct sharpness_tiles *tiles, struct error *err)
+			 double rounding, struct sharpness_tiles *tiles, struct error *err)
 {
 	size_t n = (size_t)bands->nx * (size_t)bands->ny, t;
 	signed char *shows[2] = { NULL, NULL };
@@ -179,7 +219,8 @@ static int tile_readings(const struct plane_src *plane0, const uint8_t *mask,
 			if (bands->tile_count[(size_t)b * n + t] < BAND_TILE_MIN_SIDE * BAND_TILE_MIN_SIDE)
 				break;
 		}
-		if (b >= REFERENCE_BAND + 1 && e[0] + e[1] + e[2] > 0.0)
+		if (b >= REFERENCE_BAND + 1 && e[0] + e[1] + e[2] > 0.0 &&
+		    !(rounding > 0.0 && over_rounding(e, b, rounding, NULL, 1) <= NOISE_MARGIN))
 			r = blur_resolution(e, b);
 		for (a = 0; a < 2; a++)
 			if (shows[a] && shows[a][t] > 0 && !(r <= ax[a]->resolution))
@@ -843,7 +884,7 @@ static int enlarged_readings(const struct plane_src *planes, int nplanes, const 
 }
 
 static int sharpness_of_planes(const struct plane_src *planes, int nplanes, const uint8_t *mask,
-			       int tile, const char *what, struct sharpness_result *out,
+			       int tile, double rounding, const char *what, struct sharpness_result *out,
 			       struct sharpness_tiles *tiles, struct error *err)
 {
 	struct band_energy bands;
@@ -899,8 +940,20 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	out->blockiness = bands.blockiness;
 	set_axis(out, 0, &rs.u, blur[0], read[0], src[0]);
 	set_axis(out, 1, &rs.v, blur[1], read[1], src[1]);
+	for (a = 0; a < 2; a++) {
+		const struct resampling_axis *ax = a ? &rs.v : &rs.u, *other = a ? &rs.u : &rs.v;
+
+		if (ax->detected)
+			continue;
+		out->axis[a].over_rounding = over_rounding(a ? bands.energy_v : bands.energy_u,
+							   bands.nbands, rounding, other, 0);
+		out->axis[a].no_detail = rounding > 0.0 && out->axis[a].over_rounding <= NOISE_MARGIN;
+		if (out->axis[a].no_detail)
+			out->effective_resolution_uv[a] = NAN;
+	}
+	/* fmin of NAN and x is x: an axis not measured leaves the other's */
 	out->effective_resolution = fmin(out->effective_resolution_uv[0], out->effective_resolution_uv[1]);
-	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, tiles, err))
+	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, rounding, tiles, err))
 		goto cleanup;
 	ret = 0;
 cleanup:
@@ -917,9 +970,9 @@ void sharpness_tiles_release(struct sharpness_tiles *t)
 	t->resolution = NULL;
 }
 
-int measure_sharpness_tiles(const float *lum, int w, int h, const uint8_t *mask, int tile,
-			    struct sharpness_result *out, struct sharpness_tiles *tiles,
-			    struct error *err)
+int measure_sharpness_rounded(const float *lum, int w, int h, const uint8_t *mask, int tile,
+			      double rounding, struct sharpness_result *out,
+			      struct sharpness_tiles *tiles, struct error *err)
 {
 	struct plane_src plane = { lum, NULL, 0, w, h };
 
@@ -928,7 +981,15 @@ int measure_sharpness_tiles(const float *lum, int w, int h, const uint8_t *mask,
 		memset(tiles, 0, sizeof(*tiles));
 	if (check_plane_args(lum, w, h, tiles ? tile : 0, "sharpness", err))
 		return -1;
-	return sharpness_of_planes(&plane, 1, mask, tiles ? tile : 0, "sharpness", out, tiles, err);
+	return sharpness_of_planes(&plane, 1, mask, tiles ? tile : 0, rounding, "sharpness", out, tiles,
+				   err);
+}
+
+int measure_sharpness_tiles(const float *lum, int w, int h, const uint8_t *mask, int tile,
+			    struct sharpness_result *out, struct sharpness_tiles *tiles,
+			    struct error *err)
+{
+	return measure_sharpness_rounded(lum, w, h, mask, tile, 0.0, out, tiles, err);
 }
 
 int measure_sharpness(const float *lum, int w, int h, const uint8_t *mask,
@@ -948,7 +1009,7 @@ int measure_normal_sharpness_tiles(const float *xyz, int w, int h, const uint8_t
 		memset(tiles, 0, sizeof(*tiles));
 	if (check_plane_args(xyz, w, h, tiles ? tile : 0, "normal map sharpness", err))
 		return -1;
-	return sharpness_of_planes(slopes, 2, mask, tiles ? tile : 0, "normal map sharpness", out,
+	return sharpness_of_planes(slopes, 2, mask, tiles ? tile : 0, 0.0, "normal map sharpness", out,
 				   tiles, err);
 }
 
