@@ -32,6 +32,7 @@
 #include <string.h>
 
 #include "check/measure.h"
+#include "check/rounding_noise.h"
 #include "io/color.h"
 #include "io/image_io.h"
 #include "../unit/measure_fixtures.h"
@@ -46,6 +47,9 @@ static int misses_content, readings_off_content;	/* against the content's truth 
 static double original_uv[2];	/* what the current map's crop reads */
 static double kept_u[6];	/* u truth of a v-only enlargement, per filter (kept_axis_truth) */
 static int crop_max;		/* the CROP asked; crop is min(crop_max, the map's size) */
+static int not_measurable;	/* cells with an axis under the rounding noise (no_detail) */
+static double least_over;	/* the current map's lowest over_rounding of an axis the blur part read */
+static float code_tables[3][256];	/* sRGB code k to linear, as decoded() converts */
 
 #define SWEEP_MIN 0.9		/* an original's crop reads this much on both axes (docs/measurements.md) */
 
@@ -60,19 +64,49 @@ static void to_8bit(struct image *img)
 	}
 }
 
-/* Linear luminance (colour) or the decoded normals (normal) of stored RGB. */
-static float *decoded(const struct image *img, int is_normal)
+/* The code tables: each code of grey converted as decoded() converts the map. */
+static void make_code_tables(void)
+{
+	float grey[256 * 3];
+	struct error err = ERROR_INIT;
+	int k, c;
+
+	for (k = 0; k < 256 * 3; k++)
+		grey[k] = (float)(k / 3) / 255.0f;
+	if (color_convert(cfg, "sRGB", "linear", grey, 256, 3, &err))
+		fprintf(stderr, "%s\n", err.msg);
+	for (c = 0; c < 3; c++)
+		for (k = 0; k < 256; k++)
+			code_tables[c][k] = grey[3 * k + c];
+}
+
+/*
+ * Linear luminance (colour) or the decoded normals (normal) of stored RGB;
+ * *rounding the variance its 8-bit codes' rounding adds to the luminance
+ * (rounding_noise.h; 0 for normals).
+ */
+static float *decoded(const struct image *img, int is_normal, double *rounding)
 {
 	size_t i, n = (size_t)img->width * img->height;
 	float *p = malloc(n * 3 * sizeof(float)), *lum;
+	unsigned char *codes;
 	struct error err = ERROR_INIT;
 
 	memcpy(p, img->data, n * 3 * sizeof(float));
+	*rounding = 0.0;
 	if (is_normal) {
 		for (i = 0; i < 3 * n; i++)
 			p[i] = 2.0f * p[i] - 1.0f;
 		return p;
 	}
+	codes = calloc(n, 3);
+	for (i = 0; i < 3 * n; i++) {
+		float v = p[i] < 0.0f ? 0.0f : p[i] > 1.0f ? 1.0f : p[i];
+
+		codes[i] = (unsigned char)lrintf(v * 255.0f);
+	}
+	*rounding = rounding_noise_rgb8(codes, n, 3, (const float (*)[256])code_tables);
+	free(codes);
 	if (color_convert(cfg, "sRGB", "linear", p, n, 3, &err))
 		fprintf(stderr, "%s\n", err.msg);
 	lum = malloc(n * sizeof(float));
@@ -82,14 +116,19 @@ static float *decoded(const struct image *img, int is_normal)
 	return lum;
 }
 
-static int measure(const float *p, int w, int h, int is_normal, struct sharpness_result *r)
+static int measure(const float *p, int w, int h, int is_normal, double rounding,
+		   struct sharpness_result *r)
 {
 	struct error err = ERROR_INIT;
 	int rc = is_normal ? measure_normal_sharpness(p, w, h, NULL, r, &err)
-			   : measure_sharpness(p, w, h, NULL, r, &err);
+			   : measure_sharpness_rounded(p, w, h, NULL, 0, rounding, r, NULL, &err);
+	int a;
 
 	if (rc)
 		fprintf(stderr, "measure: %s\n", err.msg);
+	for (a = 0; !rc && !is_normal && a < 2; a++)
+		if (!r->axis[a].resampled && r->axis[a].over_rounding < least_over)
+			least_over = r->axis[a].over_rounding;
 	return rc;
 }
 
@@ -109,7 +148,7 @@ static double kept_axis_truth(const struct image *c, int is_normal, const char *
 	struct image b = { 0 };
 	struct sharpness_result r;
 	struct error err = ERROR_INIT;
-	double u = original_uv[0];
+	double u = original_uv[0], rounding;
 	int rc = kept_axis_pass(c, filter, &b, &err);
 	float *p;
 
@@ -120,8 +159,8 @@ static double kept_axis_truth(const struct image *c, int is_normal, const char *
 	if (rc == 1)
 		return u;
 	to_8bit(&b);
-	p = decoded(&b, is_normal);
-	if (!measure(p, crop, crop, is_normal, &r))
+	p = decoded(&b, is_normal, &rounding);
+	if (!measure(p, crop, crop, is_normal, rounding, &r))
 		u = r.effective_resolution_uv[0];
 	free(p);
 	image_release(&b);
@@ -147,7 +186,7 @@ static void table(const struct image *c, int is_normal, int v_only)
 			struct image small = { 0 }, up = { 0 };
 			struct sharpness_result r;
 			struct error err = ERROR_INIT;
-			double truth = (double)m / crop, tu = v_only ? kept_u[f] : truth;
+			double truth = (double)m / crop, tu = v_only ? kept_u[f] : truth, rounding;
 			float *p;
 
 			if (image_resize(c, v_only ? crop : m, m, "lanczos3", &small, &err) ||
@@ -156,8 +195,13 @@ static void table(const struct image *c, int is_normal, int v_only)
 				exit(1);
 			}
 			to_8bit(&up);
-			p = decoded(&up, is_normal);
-			if (!measure(p, crop, crop, is_normal, &r)) {
+			p = decoded(&up, is_normal, &rounding);
+			if (!measure(p, crop, crop, is_normal, rounding, &r) &&
+			    (r.axis[0].no_detail || r.axis[1].no_detail)) {
+				/* neither hit nor miss: the cell has nothing to measure */
+				printf(" n/m |");
+				not_measurable++;
+			} else if (!isnan(r.effective_resolution)) {
 				const char *mu = mark(r.effective_resolution_uv[0], tu);
 				const char *mv = mark(r.effective_resolution_uv[1], truth);
 				const char *cu = mark(r.effective_resolution_uv[0],
@@ -227,11 +271,13 @@ static void one_map(const char *arg)
 		crop = img.height;
 	crop_rgb(&img, (img.width - crop) / 2, (img.height - crop) / 2, crop, &c);
 	{
-		float *p = decoded(&c, is_normal);
+		double rounding;
+		float *p = decoded(&c, is_normal, &rounding);
 		struct sharpness_result r;
 
 		original_uv[0] = original_uv[1] = 1.0;
-		if (!measure(p, crop, crop, is_normal, &r)) {
+		least_over = HUGE_VAL;
+		if (!measure(p, crop, crop, is_normal, rounding, &r)) {
 			original_uv[0] = r.effective_resolution_uv[0];
 			original_uv[1] = r.effective_resolution_uv[1];
 		}
@@ -253,14 +299,18 @@ static void one_map(const char *arg)
 		printf("\n%d of %d readings (u and v apart) of this map outside 10%% of the truth "
 		       "(%d of the content's truth).\n", readings_off - before,
 		       2 * (cells - cells_before), readings_off_content - before_content);
+		if (!is_normal)
+			printf("Least top-octave energy over the 8-bit rounding floor of an axis the "
+			       "bands read: %.2f.\n", least_over);
 	}
 	{
-		float *p = decoded(&c, is_normal), *b;
+		double rounding;
+		float *p = decoded(&c, is_normal, &rounding), *b;
 		size_t n = (size_t)crop * crop * (is_normal ? 3 : 1), i;
 		struct sharpness_result r;
 
 		printf("\n| | original | sigma 0.5 | sigma 1 | sigma 2 | sigma 4 |\n|---|---:|---:|---:|---:|---:|\n| u / v |");
-		if (!measure(p, crop, crop, is_normal, &r))
+		if (!measure(p, crop, crop, is_normal, rounding, &r))
 			printf(" %.3f / %.3f |", r.effective_resolution_uv[0], r.effective_resolution_uv[1]);
 		b = malloc(n * sizeof(float));
 		for (s = 0; s < 4; s++) {
@@ -281,7 +331,8 @@ static void one_map(const char *arg)
 			} else {
 				gaussian_blur(p, b, crop, crop, sigmas[s]);
 			}
-			if (!measure(b, crop, crop, is_normal, &r))
+			/* the blurs are not rounded: no floor */
+			if (!measure(b, crop, crop, is_normal, 0.0, &r))
 				printf(" %.3f / %.3f |", r.effective_resolution_uv[0], r.effective_resolution_uv[1]);
 		}
 		printf("\n");
@@ -317,20 +368,25 @@ static void sweep_map(const char *arg, int *total, int *low, int *enlarged)
 				int x0 = (img.width - cs) * ix / 2, y0 = (img.height - cs) * iy / 2;
 				struct image c = { 0 };
 				struct sharpness_result r;
+				double rounding;
 				float *p;
 
 				crop_rgb(&img, x0, y0, cs, &c);
-				p = decoded(&c, is_normal);
+				p = decoded(&c, is_normal, &rounding);
 				n++;
-				if (measure(p, cs, cs, is_normal, &r)) {
+				if (measure(p, cs, cs, is_normal, rounding, &r)) {
 					free(p);
 					image_release(&c);
 					continue;
 				}
 				bmin = fmin(bmin, r.blockiness);
 				bmax = fmax(bmax, r.blockiness);
-				if (r.effective_resolution_uv[0] < SWEEP_MIN ||
-				    r.effective_resolution_uv[1] < SWEEP_MIN) {
+				if (r.axis[0].no_detail || r.axis[1].no_detail) {
+					not_measurable++;
+					printf("- %s %dx%d+%d+%d: not measurable (no detail above the rounding noise)\n",
+					       name, cs, cs, x0, y0);
+				} else if (r.effective_resolution_uv[0] < SWEEP_MIN ||
+					   r.effective_resolution_uv[1] < SWEEP_MIN) {
 					int e = r.axis[0].resampled || r.axis[1].resampled;
 
 					bad++;
@@ -368,18 +424,20 @@ int main(int argc, char **argv)
 		fprintf(stderr, "colour config: %s\n", err.msg);
 		return 1;
 	}
+	make_code_tables();
 	if (sweep) {
 		printf("\nOriginals: crops of 256, 512, 1024 at a 3 x 3 grid of offsets reading under %.2f:\n\n",
 		       SWEEP_MIN);
 		for (i = 2; i < argc; i++)
 			sweep_map(argv[i], &total, &low, &enlarged);
-		printf("\n%d of %d crops of originals under %.2f on an axis, %d of them found enlarged.\n",
-		       low, total, SWEEP_MIN, enlarged);
+		printf("\n%d of %d crops of originals under %.2f on an axis, %d of them found enlarged; "
+		       "%d not measurable.\n", low, total, SWEEP_MIN, enlarged, not_measurable);
 	} else {
 		for (i = 2; i < argc; i++)
 			one_map(argv[i]);
 		printf("\n%d of %d enlargement cells outside 10%% of the truth (marked !); %d of the "
-		       "content's truth.\n", misses, cells, misses_content);
+		       "content's truth; %d not measurable (n/m: no detail above the 8-bit rounding "
+		       "noise, neither hit nor miss).\n", misses, cells, misses_content, not_measurable);
 	}
 	color_config_free(cfg);
 	return 0;

@@ -34,6 +34,18 @@ check "hygiene: 64 Inf texels, boxed at x 4-11, y 4-11" \
 check "hygiene: 100x60 is a power-of-two warning naming its rule" \
 	test "$(json_get hygiene.json "[(d['severity'], d['rule'].split(',')[0]) for d in r['files'][1]['findings'] if d['check'] == 'hygiene.power_of_two']")" = "[('warning', 'rule maps')]"
 
+# ---- detail under the 8-bit rounding noise (issue 9.1) ------------------
+# a face map that is a gradient of 8 code values enlarged 4x: what lies
+# above its source's Nyquist is the rounding alone, read as sharp before
+# (no sharpness finding at all); now neither a pass nor a failure
+oiiotool --pattern fill:top=0.39,0.39,0.39:bottom=0.42,0.42,0.42 64x64 3 \
+	--resize:filter=triangle 256x256 -d uint8 -o sky_face_diffuse.png 2>/dev/null
+"$L" check --format json sky_face_diffuse.png >sky.json 2>err.txt
+check "rounding noise: a smooth enlarged face map is not measured, an info finding" \
+	test "$(json_get sky.json "[(d['severity'], d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness']")" = "[('info', 'effective resolution not measured: no detail above the 8-bit rounding noise')]"
+check "rounding noise: its effective_resolution is null" \
+	test "$(json_get sky.json "r['files'][0]['measurements']['effective_resolution']")" = None
+
 # ---- pairing without a mesh: where each map holds content ----------------
 # a rules directory: the defaults plus a later file that turns the check on
 mkdir rules.d

@@ -28,8 +28,8 @@ static double unit_hash(uint32_t seed, uint32_t i)
  * calibration's): each band's energy over 1/12 is its share.  The mean
  * square of N_b texels of level b (N_b = 512^2 / 4^b) has a relative
  * sampling error of about sqrt(2 / N_b) (chi-square), doubled for the
- * correlation the filters leave between neighbours: 4 of those (0.8% at
- * level 0, 6% at level 3) bound a share that is right.
+ * correlation the filters leave between neighbours: 4 of those (2.2% at
+ * level 0, 18% at level 3) bound a share that is right.
  */
 static void white_noise_shares(void)
 {
@@ -69,7 +69,11 @@ static void linear_tables(float t[3][256], double red_gain)
 /*
  * Through linear tables each channel's step is 1/255, so a texel carries
  * (w_r^2 + w_g^2 + w_b^2) / (12 * 255^2) whatever its codes; doubling the
- * red table doubles red's step, quadrupling its term.
+ * red table doubles red's step, quadrupling its term (and the whole of a
+ * one-channel map's, except at its ends: codes 0 and 255 take a one-sided
+ * step, the same here).  The tables are floats: a difference of two
+ * entries near 1 is good to 2^-24 * 255 / 2 relative, its square to
+ * about 2e-5, under the 1e-4 asked.
  */
 static void rounding_through_tables(void)
 {
@@ -79,11 +83,12 @@ static void rounding_through_tables(void)
 	double wr = 0.2126 * 0.2126, wg = 0.7152 * 0.7152, wb = 0.0722 * 0.0722;
 
 	linear_tables(t, 1.0);
-	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, (const float (*)[256])t), (wr + wg + wb) * q2, 1e-6 * q2);
+	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, (const float (*)[256])t), (wr + wg + wb) * q2, 1e-4 * q2);
 	linear_tables(t, 2.0);
 	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, (const float (*)[256])t), (4.0 * wr + wg + wb) * q2,
-		   1e-6 * q2);
-	CHECK(rounding_noise_rgb8(rgb, 4, 1, (const float (*)[256])t) == 0.0);
+		   1e-4 * q2);
+	/* one channel: red's table alone, unweighted */
+	CHECK_NEAR(rounding_noise_rgb8(rgb, 12, 1, (const float (*)[256])t), 4.0 * q2, 1e-4 * q2);
 }
 
 /*

@@ -10,7 +10,8 @@
  * its finest octave).  When the map is below the limit, the heat map marks
  * the tiles that are (an upscaled base under a crisp decal shows where the
  * base is).  A map the measure cannot read (too small, flat) is "not
- * measured", never guessed.
+ * measured", never guessed; so is one whose detail along an axis lies
+ * under its 8-bit rounding noise ("effective resolution not measured").
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,6 +28,15 @@
 static int not_measured(struct map_state *s, const struct error *why, struct error *err)
 {
 	if (!check_file_add_finding(s->out, "sharpness", SEV_INFO, NAN, NAN, "not measured: %s", why->msg))
+		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
+	return 0;
+}
+
+/* "effective resolution not measured: ...": the measure read the map but found nothing to judge. */
+static int not_measured_resolution(struct map_state *s, const struct error *why, struct error *err)
+{
+	if (!check_file_add_finding(s->out, "sharpness", SEV_INFO, NAN, NAN,
+				    "effective resolution not measured: %s", why->msg))
 		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
 	return 0;
 }
@@ -88,10 +98,20 @@ int check_sharpness(struct map_state *s, struct error *err)
 		m->has_normal_detail = r.nbands > 0;
 		m->normal_detail_strength = r.nbands > 0 ? sqrt(r.band_energy[0]) : 0;
 	} else if (s->tex.is_color && s->lum) {
-		if (measure_sharpness_tiles(s->lum, s->w, s->h, s->mask, TILE, &r, &tiles, &why))
+		if (measure_sharpness_rounded(s->lum, s->w, s->h, s->mask, TILE, s->rounding, &r, &tiles, &why))
 			return not_measured(s, &why, err);
 	} else {
 		return 0;
+	}
+	/*
+	 * An axis under the rounding noise (measure_sharpness_rounded) leaves
+	 * the map unjudged: neither a pass nor a soft-map failure.
+	 */
+	if (r.axis[0].no_detail || r.axis[1].no_detail) {
+		error_set(&why, ERR_FORMAT, "no detail above the 8-bit rounding noise%s",
+			  !r.axis[0].no_detail ? " along v" : !r.axis[1].no_detail ? " along u" : "");
+		sharpness_tiles_release(&tiles);
+		return not_measured_resolution(s, &why, err);
 	}
 	m->has_effective_resolution = 1;
 	m->effective_resolution = r.effective_resolution;

@@ -86,6 +86,7 @@ struct map_state {
 	int w, h;
 	int alpha_used;			/* alpha present and not all opaque */
 	float *lum;			/* linear luminance (colour maps) or channel mean (data) */
+	double rounding;		/* variance its codes' rounding adds to lum (rounding_noise.h; 0: not known) */
 	uint8_t *mask;			/* texels that matter */
 	size_t nmask;
 	uint8_t *albedo_mask;		/* of those, the dielectric ones (== mask without a metalness map) */

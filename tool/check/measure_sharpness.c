@@ -106,12 +106,20 @@ static double across_enlarged(const double *e, int nbands, double r)
  * by 1 / r they are first lifted by across_enlarged's share min(1, 2^b r)
  * (the noise, added after the enlargement, is not cut, so that lift only
  * overstates the content: it never makes an axis not measured).  An axis
- * not measured holds at most NOISE_MARGIN times the noise in both.
- * Measured (docs/measurements.md, "Detail under the 8-bit noise"): the
- * held-out skies' enlargements, which read sharp, up to ...; the bench's
- * six maps' cells at least ....
+ * not measured holds at most NOISE_MARGIN times the noise in both.  The
+ * margin is where the noise alone fills octave 0: blur_resolution asks of
+ * it EDGE_RATIO times octave 1, and the noise puts share(0) / share(1)
+ * (4.4) times octave 1's floor there, so with octave 1 under 1 /
+ * EDGE_RATIO times that many floors (8.8) octave 0 reads full whatever
+ * the content holds; octave 0 under as many floors holds at most 7.8 of
+ * content, where a map with detail holds hundreds.  Tiles use the same
+ * margin on their 2-D octaves (whose ratio, 4.3, is nearly the same).
+ * Measured (docs/measurements.md, "Detail under the 8-bit noise (issue
+ * 9.1)"): the bench's six maps' axes the bands read at 256 at least 18.7
+ * floors (the WaterBottle's flat paint), the held-out maps with detail at
+ * least 166; the five held-out skies' enlargements from 0.5.
  */
-#define NOISE_MARGIN 2.0
+#define NOISE_MARGIN (rounding_noise_axis_share(0) / rounding_noise_axis_share(1) / EDGE_RATIO)
 
 /* The larger of the top two octaves' energies over their rounding floor (0: none given). */
 static double over_rounding(const double *e, int nbands, double rounding,

@@ -21,13 +21,13 @@ double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, const float 
 	size_t i;
 	int ch, k;
 
-	if (c < 3 || n == 0)
+	if (n == 0)
 		return 0.0;
-	for (ch = 0; ch < 3; ch++)
+	for (ch = 0; ch < (c >= 3 ? 3 : 1); ch++)
 		for (k = 0; k < 256; k++)
-			v[ch][k] = w2[ch] * code_variance(tables[ch], k);
+			v[ch][k] = (c >= 3 ? w2[ch] : 1.0) * code_variance(tables[ch], k);
 	for (i = 0; i < n; i++, p += c)
-		sum += v[0][p[0]] + v[1][p[1]] + v[2][p[2]];
+		sum += c >= 3 ? v[0][p[0]] + v[1][p[1]] + v[2][p[2]] : v[0][p[0]];
 	return sum / (double)n;
 }
 

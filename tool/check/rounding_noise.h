@@ -21,7 +21,8 @@
 /*
  * The mean over n texels of 8-bit colour (c channels a texel, the first
  * three RGB, each decoded by its table) of the variance rounding adds to
- * their linear luminance.
+ * their linear luminance; under three channels the first is the luminance
+ * (as check reads a grey map).
  */
 double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, const float tables[][256]);
 
