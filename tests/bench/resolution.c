@@ -13,7 +13,10 @@
  * source, enlarged" in docs/measurements.md): an enlarged axis's content
  * cannot be sharper than the original's along it, so its truth is min(1 /
  * factor, what the original reads along that axis); the axis not enlarged
- * keeps its truth.  The marks (!) stay those of 1 / factor.
+ * keeps its truth.  The marks (!) stay those of 1 / factor.  A cell with
+ * an axis under the 8-bit rounding noise (sharpness_axis.no_detail: the
+ * floor from the codes' rounding, rounding_noise.h) is "n/m", counted
+ * apart, neither hit nor miss (issue 9.1, "Detail under the 8-bit noise").
  * A map smaller than CROP is read whole (crop = min(CROP, its size)).
  *
  * 'sweep' reads originals only: crops of 256, 512 and 1024 of every map
