@@ -545,6 +545,35 @@ static int analyse(const struct plane_src *planes, int nplanes, const uint8_t *m
 }
 
 /*
+ * A dw x dh copy of the map's planes to fill: its values (one or three per
+ * texel, as planes[0]) in *buf, its mask in *dmask (NULL when the map has
+ * none), out[] reading them.  Fails only out of memory.
+ */
+static int planes_alloc(const struct plane_src *planes, int nplanes, const uint8_t *mask, int dw,
+			int dh, struct plane_src *out, float **buf, uint8_t **dmask, struct error *err)
+{
+	int ch = planes[0].plane ? 1 : 3, i;
+
+	*buf = malloc((size_t)dw * (size_t)dh * (size_t)ch * sizeof(float));
+	*dmask = mask ? malloc((size_t)dw * (size_t)dh) : NULL;
+	if (!*buf || (mask && !*dmask)) {
+		free(*buf);
+		free(*dmask);
+		*buf = NULL;
+		*dmask = NULL;
+		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
+	}
+	for (i = 0; i < nplanes; i++) {
+		out[i] = planes[i];
+		out[i].plane = planes[i].plane ? *buf : NULL;
+		out[i].xyz = planes[i].plane ? NULL : *buf;
+		out[i].w = dw;
+		out[i].h = dh;
+	}
+	return 0;
+}
+
+/*
  * The map with only the lines along axis a that source_lines picks (its
  * planes read buf; mask NULL when the map has none): the map as it was
  * before that axis was enlarged.  Fails only out of memory.
@@ -554,7 +583,7 @@ static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *
 		    uint8_t **dmask, struct error *err)
 {
 	int w = planes[0].w, h = planes[0].h, n = a ? h : w, ch = planes[0].plane ? 1 : 3;
-	int *lines = malloc((size_t)n * sizeof(int)), k, i, x, y, dw, dh, c;
+	int *lines = malloc((size_t)n * sizeof(int)), k, x, y, dw, dh, c;
 
 	*buf = NULL;
 	*dmask = NULL;
@@ -563,15 +592,9 @@ static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *
 	k = source_lines(ax, n, lines);
 	dw = a ? w : k;
 	dh = a ? k : h;
-	*buf = malloc((size_t)dw * (size_t)dh * (size_t)ch * sizeof(float));
-	*dmask = mask ? malloc((size_t)dw * (size_t)dh) : NULL;
-	if (!*buf || (mask && !*dmask)) {
+	if (planes_alloc(planes, nplanes, mask, dw, dh, out, buf, dmask, err)) {
 		free(lines);
-		free(*buf);
-		free(*dmask);
-		*buf = NULL;
-		*dmask = NULL;
-		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
+		return -1;
 	}
 	for (y = 0; y < dh; y++)
 		for (x = 0; x < dw; x++) {
@@ -584,13 +607,6 @@ static int decimate(const struct plane_src *planes, int nplanes, const uint8_t *
 			if (mask)
 				(*dmask)[to] = mask[from];
 		}
-	for (i = 0; i < nplanes; i++) {
-		out[i] = planes[i];
-		out[i].plane = planes[i].plane ? *buf : NULL;
-		out[i].xyz = planes[i].plane ? NULL : *buf;
-		out[i].w = dw;
-		out[i].h = dh;
-	}
 	free(lines);
 	return 0;
 }
@@ -699,15 +715,8 @@ static int interpolate_source(const struct plane_src *planes, int nplanes, const
 	int m = ax->source, dw = a ? w : m, dh = a ? m : h, along = a ? w : h, i, j, c, k;
 	const float *src = planes[0].plane ? planes[0].plane : planes[0].xyz;
 
-	*buf = malloc((size_t)dw * (size_t)dh * (size_t)ch * sizeof(float));
-	*dmask = mask ? malloc((size_t)dw * (size_t)dh) : NULL;
-	if (!*buf || (mask && !*dmask)) {
-		free(*buf);
-		free(*dmask);
-		*buf = NULL;
-		*dmask = NULL;
-		return error_set(err, ERR_NOMEM, "out of memory measuring resolution");
-	}
+	if (planes_alloc(planes, nplanes, mask, dw, dh, out, buf, dmask, err))
+		return -1;
 	for (j = 0; j < m; j++) {
 		double centre = (j + 0.5) * n / m - 0.5, wt[LANCZOS_TAPS], sum = 0.0;
 		int first = (int)floor(centre) - LANCZOS_TAPS / 2 + 1, line[LANCZOS_TAPS];
@@ -736,13 +745,6 @@ static int interpolate_source(const struct plane_src *planes, int nplanes, const
 				(*dmask)[to] = mask[a ? (size_t)nearest * (size_t)w + (size_t)i
 						      : (size_t)i * (size_t)w + (size_t)nearest];
 		}
-	}
-	for (i = 0; i < nplanes; i++) {
-		out[i] = planes[i];
-		out[i].plane = planes[i].plane ? *buf : NULL;
-		out[i].xyz = planes[i].plane ? NULL : *buf;
-		out[i].w = dw;
-		out[i].h = dh;
 	}
 	return 0;
 }
