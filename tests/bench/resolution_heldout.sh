@@ -8,9 +8,10 @@
 #
 # Two sets, kept apart on purpose:
 #   TUNE      the 9 maps first run at 085e900, on which false sources were
-#             found and then fixed (stop 18): no longer unseen;
-#   VALIDATE  18 maps nobody looked at until the stop's rules were final:
-#             what the rules do on maps they were not fitted to.
+#             found and then cut (stop 18): no longer unseen;
+#   VALIDATE  18 maps first run at 5d91f32, after that stop's rules for
+#             false and soft sources were final; the rounding-noise floor
+#             (measure_sharpness.c, NOISE_MARGIN) came after, knowing them.
 # For each, BUILD/bench/resolution 256 (the confusion table on the centre
 # 256 crop, summarised per map: size, what the original reads, readings
 # off of 120) and BUILD/bench/resolution sweep (originals at 256, 512,
@@ -91,7 +92,7 @@ summary() {
 		/^#### / { i++; orig = $0; sub(/.*the original reads /, "", orig); sub(/\).*/, "", orig)
 			   crop = $0; sub(/.*centre /, "", crop); sub(/;.*/, "", crop) }
 		/readings \(u and v apart\) of this map outside/ { c = $0; sub(/.*\(/, "", c); sub(/ of the content.*/, "", c)
-			   printf "| %s | %s | %s | %s | %s |\n", path[i], crop, orig, $1, c }' \
+			   printf "| %s | %s | %s | %s of %s | %s |\n", path[i], crop, orig, $1, $3, c }' \
 		- "$2"
 }
 # The sweep's crops found enlarged, named by path: its lines for a map
@@ -108,12 +109,15 @@ found() {
 	echo
 	echo "The effective resolution on real maps outside \`../shared\`, from Debian's"
 	echo "\`plasma-workspace-wallpapers\`, \`ukui-wallpapers\` and \`colobot-common-textures\`"
-	echo "(installed by \`make deps-bench\`). *Tune*: the 9 maps on which this stop's false"
-	echo "sources were found and fixed. *Validate*: 18 maps nobody looked at until the rules"
-	echo "were final. Per map, the centre 256 crop's confusion table (as in \`## resolution\`:"
-	echo "6 filters x 5 factors, both axes and v only, truth 1 / factor) summarised as the"
-	echo "readings off of 120, and against the content's truth (an enlarged axis: min(1 /"
-	echo "factor, what the original reads along it)); then the originals sweep. $((t1 - t0)) s; commands:"
+	echo "(installed by \`make deps-bench\`). *Tune*: the 9 maps on which false sources were"
+	echo "found (stop 18) and cut from 4 to 2. *Validate*: 18 maps first run after those rules"
+	echo "were final, at 5d91f32; the rounding-noise floor was made after that run, knowing"
+	echo "it (\`docs/measurements.md\`, \"Held-out maps\"). Per map, the centre 256 crop's"
+	echo "confusion table (as in \`## resolution\`: 6 filters x 5 factors, both axes and v"
+	echo "only, truth 1 / factor) summarised as the readings off of the 120 less those not"
+	echo "measurable (no detail above the 8-bit rounding noise), and against the content's"
+	echo "truth (an enlarged axis: min(1 / factor, what the original reads along it)); then"
+	echo "the originals sweep. $((t1 - t0)) s; commands:"
 	echo
 	echo "    build/bench/resolution 256 MAP ...      # tests/bench/resolution_heldout.sh"
 	echo "    build/bench/resolution sweep MAP ..."
@@ -122,7 +126,7 @@ found() {
 		echo
 		if [ $set = TUNE ]; then echo "### Tune"; else echo "### Validate"; fi
 		echo
-		echo "| map (below /usr/share) | crop | the original reads (u / v) | readings off of 120 | against the content's truth |"
+		echo "| map (below /usr/share) | crop | the original reads (u / v) | readings off, of those measured | against the content's truth |"
 		echo "|---|---|---|---:|---:|"
 		summary "$maps" "$W/$set.table.md"
 		echo
