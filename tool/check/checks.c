@@ -653,7 +653,8 @@ static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[
 			count[(size_t)ty * (size_t)s->tw + (size_t)tx] += (size_t)(x - x0);
 		}
 	}
-	if (s->tex.is_color)
+	/* a pass over the bytes only the sharpness check reads (check_sharpness.c) */
+	if (s->tex.is_color && check_enabled(s->in->rules, "sharpness"))
 		s->rounding = rounding_noise_rgb8(s->tex.raw.data, (size_t)s->w * (size_t)s->h, c, tables);
 	image_u8_release(&s->tex.raw);
 	return finish_thumbnail(s, count, err);
