@@ -80,16 +80,18 @@ static double blur_resolution(const double *e, int nbands)
  * spectrum flat along v) and would read the map soft along u.  Each is
  * divided by that share before judging.
  */
+static double across_keep(double r, int b)
+{
+	return fmin(1.0, ldexp(r, b));
+}
+
 static double across_enlarged(const double *e, int nbands, double r)
 {
 	double c[BAND_MAX];
 	int b;
 
-	for (b = 0; b < nbands; b++) {
-		double keep = ldexp(r, b);
-
-		c[b] = e[b] / (keep < 1.0 ? keep : 1.0);
-	}
+	for (b = 0; b < nbands; b++)
+		c[b] = e[b] / across_keep(r, b);
 	return blur_resolution(c, nbands);
 }
 
@@ -131,7 +133,7 @@ static double over_rounding(const double *e, int nbands, double rounding,
 	if (!(rounding > 0.0))
 		return 0.0;
 	for (b = 0; b < REFERENCE_BAND && b < nbands; b++) {
-		double keep = other && other->detected ? fmin(1.0, ldexp(other->resolution, b)) : 1.0;
+		double keep = other && other->detected ? across_keep(other->resolution, b) : 1.0;
 		double share = share_2d ? rounding_noise_share(b) : rounding_noise_axis_share(b);
 
 		most = fmax(most, e[b] / keep / (rounding * share));
