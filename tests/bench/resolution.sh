@@ -74,7 +74,7 @@ oiiotool "$BOTTLE" --resize 2048x1024 --resize 2048x2048 -o "$W/full/head_bottle
 	bench_die "oiiotool failed"
 oiiotool "$HEAD" --resize 2048x2048 -o "$W/full/head_col_2x_diffuse.png" || bench_die "oiiotool failed"
 # The Lee tangent map (1024) enlarged 1.25x by Mitchell, a non-interpolating
-# kernel: the small-enlargement rule of measure_sharpness.c
+# kernel: the small-enlargement rule of sharpness_confirm.c
 # (weak_mirror_agrees; docs/measurements.md, issue 9.1) reads it 0.80 / 0.74.
 oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 1024x1024 -d uint8 \
 	-o "$W/full/head_tangent_m125_normal.png" || bench_die "oiiotool failed"
@@ -85,7 +85,7 @@ oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 10
 oiiotool "$BOTTLE" --blur 9x9 -o "$W/full/head_bottle_blur_diffuse.png" || bench_die "oiiotool failed"
 # sergei's face.tga (256, a soft original, flagged) enlarged 1.25x by
 # Lanczos-3 and triangle: an axis found enlarged reads what its source
-# reads when that is clearly less than m / n (measure_sharpness.c,
+# reads when that is clearly less than m / n (sharpness_source.c,
 # SOFT_SOURCE_SHARE; docs/measurements.md, "A soft source, enlarged").
 FACE=$DATA/openarena-sergei/original/face.tga
 oiiotool "$FACE" --resize:filter=lanczos3 320x320 -o "$W/full/head_face_l125_diffuse.png" ||

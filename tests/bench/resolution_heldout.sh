@@ -11,7 +11,7 @@
 #             found and then cut (stop 18): no longer unseen;
 #   VALIDATE  18 maps first run at 5d91f32, after that stop's rules for
 #             false and soft sources were final; the rounding-noise floor
-#             (measure_sharpness.c, NOISE_MARGIN) came after, knowing them.
+#             (sharpness_blur.c, NOISE_MARGIN) came after, knowing them.
 # For each, BUILD/bench/resolution 256 (the confusion table on the centre
 # 256 crop, summarised per map: size, what the original reads, readings
 # off of 120) and BUILD/bench/resolution sweep (originals at 256, 512,

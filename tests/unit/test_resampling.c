@@ -166,7 +166,7 @@ static void trunks(float *p, int w, int h, double sigma, uint32_t seed)
  * line of a tile makes them alike and its falloff passes for a stopband,
  * so 322 of 512 (the forest crop's 644 of 1024) shows in 60 to 77% of
  * the tiles of an original, over the 45% a candidate needs
- * (measure_sharpness.c, CONFIRM_SHARE).  But each tile's pairs then take
+ * (sharpness_confirm.c, CONFIRM_SHARE).  But each tile's pairs then take
  * the phase of its own edges, not of one source grid: 49 to 64% of the
  * tiles that show it lie within PHASE_REACH of a common grid phase (seeds
  * 1 to 5), under the 70% asked (CONFIRM_IN_PHASE).  The same field drawn

@@ -297,7 +297,7 @@ static void v_only_u_of_real_maps(void)
  * whose edges make false u candidates) enlarged 3x and 4x along v with the
  * five filters that blend.  Its blur part along u then reads the larger of
  * the source's rows (blur_decimated) and across_enlarged
- * (measure_sharpness.c); across_enlarged alone read 0.62 to 0.72 for 1.000
+ * (sharpness_source.c); across_enlarged alone read 0.62 to 0.72 for 1.000
  * in 7 of the 10 and Mitchell 4x 0.405 (measured).  That one still may
  * miss: its v enlargement is found from a false source (0.311 for 0.250),
  * so the rows picked are not the source's.
@@ -460,7 +460,7 @@ static double reading(const float *p, int w, double sigma)
 
 /*
  * An enlarged layer under crisp detail of its own reads by its bands, not
- * as the layer's enlargement (measure_sharpness.c, bands_agree: the bands
+ * as the layer's enlargement (sharpness_confirm.c, bands_agree: the bands
  * may not read the axis more than CONFIRM_MAX_SHARPER times m / n).
  * Uniform noise of 64 rows enlarged 4x along v with Catmull-Rom and
  * Lanczos-3, in float: alone it reads 0.25, enlarged (the rule must not
@@ -512,8 +512,8 @@ static void crisp_detail_on_an_enlarged_layer(void)
 /*
  * A map enlarged along v only reads along u what its source reads: the
  * blur part along u is read on the rows taken from the source
- * (measure_sharpness.c, blur_decimated), not on the enlarged map's octaves
- * divided by an assumed share of v frequencies (across_enlarged), which
+ * (sharpness_source.c, sharpness_blur_decimated), not on the enlarged map's octaves
+ * divided by an assumed share of v frequencies (sharpness_across_enlarged), which
  * lifts the top u octaves of a soft map and reads it sharp (sergei's
  * face.tga, 0.64, read 0.92 to 1.00 in u under 3x and 4x v-only
  * enlargements).  The synthetic case: white noise blurred with sigma 1
@@ -572,7 +572,7 @@ static void v_only_reads_u_as_the_source(void)
  * v's frequencies as a blend does.  v reads within 10% of its content's
  * truth, min(m / n, what the source reads along v): sigma 1.5 at 1.5x
  * holds less than m / n (its source reads v 0.577 for 0.668) and reads
- * 0.56 to 0.59 (measure_sharpness.c, SOFT_SOURCE_SHARE; before, 0.668).
+ * 0.56 to 0.59 (sharpness_source.c, SOFT_SOURCE_SHARE; before, 0.668).
  */
 static void v_only_blend_reads_u_as_the_source(void)
 {
@@ -691,7 +691,7 @@ static void v_only_replication_reads_the_source(void)
 
 /*
  * A replication along v leaves the source's rows exactly, so u reads what
- * the source reads (measure_sharpness.c, tiles_across): SheenCloth's weave
+ * the source reads (sharpness_confirm.c, tiles_across): SheenCloth's weave
  * reduced along v to 171 rows (Lanczos-3, as the bench) and enlarged 1.5x
  * by nearest.  Its u candidate 196 of 256 (the weave's) shows in 3 of the
  * source's 8 tiles and it reads u 1.000; with a last tile overlapping the
@@ -1050,7 +1050,7 @@ static void water_bottle_1024_original(void)
  * found enlarged (the bench's originals sweep).  Its v read 0.324, a false
  * source of 166 in 5 of 8 tiles across two lines of anti-aliased label
  * text on flat grey, while its bands read v 0.873, 2.69 times 166 / 512
- * (measure_sharpness.c, bands_agree): v must not be found enlarged either,
+ * (sharpness_confirm.c, bands_agree): v must not be found enlarged either,
  * and the crop must not be flagged as a face map (at least 0.65; it reads
  * 0.873 and 0.941).
  */
@@ -1144,7 +1144,7 @@ static void tangent_map_jpeg_grid(void)
  * (shares 0.31 to 0.60), but the tiles confirm it in 20 to 45% of them,
  * the kernels' weak mirror pairs at the source Nyquist next to the 8-bit
  * rounding, and the blur part reads their passband droop as lost detail.
- * With the small-enlargement rule (measure_sharpness.c,
+ * With the small-enlargement rule (sharpness_confirm.c,
  * weak_mirror_agrees) both axes read within the issue's 10% of 819 /
  * 1024 and one of them is found enlarged from 819.  At 256 and 512 the
  * crops' tiles confirm (no miss to test there).
@@ -1180,7 +1180,7 @@ static void lee_tangent_1024_non_interpolating(void)
 }
 
 /*
- * The guard of the small-enlargement rule at the JPEG grid (measure_sharpness.c,
+ * The guard of the small-enlargement rule at the JPEG grid (sharpness_confirm.c,
  * weak_mirror_agrees): a 1/f^2 source (white noise over six octaves, each
  * blurred with sigma 0.45 * 2^o and weighted by it: equal energy per
  * octave, Field 1987), 1024 square, its 8x8 blocks coded with the
@@ -1246,7 +1246,7 @@ static void weak_rule_not_at_the_jpeg_grid(void)
  * the stored values, saved to 8 bits): before, both axes were found
  * enlarged and read 0.8, and the maps passed.  Lanczos-3's reads within
  * 10% of what the original reads (the issue's tolerance; measured 0.693
- * for 0.639: the rule reads the larger of two estimates, measure_sharpness.c,
+ * for 0.639: the rule reads the larger of two estimates, sharpness_source.c,
  * SOFT_SOURCE_SHARE, so it stays over the face limit); triangle's, whose
  * kernel dims the source's top octave too, reads under the face limit
  * (0.550) and is flagged, as the original is.
