@@ -191,97 +191,16 @@ static int tiles_across(int n, int span, int whole)
  * SCAN_SHARE of the judged tiles, above CONFIRM_SHARE since it is the best
  * of up to n / SCAN_STEP_DIV + 4 tries.  Only in maps of at least
  * SCAN_MIN_TILES tiles: the statistic of a 256 crop's 16 tiles is too weak
- * for a maximum over that many tries.
- *
- * Most maps scanned are soft or blurred originals, where the scan finds
- * nothing (docs/measurements.md, "The WaterBottle's v"), so the steps are
- * first judged on a spread subset of at most SCAN_SPREAD tiles (every
- * step-th tile along both axes), and only the SCAN_KEEP best that the
- * subset does not rule out are judged on all tiles.  A true source shows
- * in a share p = SCAN_TRUE_SHARE of the tiles (the least of the five
- * kernels' 65 to 72%); over k judged tiles of the subset its count is
- * about binomial, mean p k and spread sqrt(p (1 - p) k), so a step is
- * ruled out under p k - SCAN_SPREAD_Z sqrt(p (1 - p) k) (a true source
- * falls there in about 2% of subsets: 0.53 at k = 64, 0.48 at 32),
- * and when fewer than SCAN_SPREAD_MIN of the subset's tiles can be judged
- * (its spread, 0.12 of the share at 16, would admit the originals' false
- * mirrors, 17 to 49%).
+ * for a maximum over that many tries.  The scan costs about as much as
+ * confirming n / (4 SCAN_STEP_DIV) DCT candidate lists, so sharpness_confirm
+ * runs it only where it can find something (scan_allowed).  Axis a, all
+ * its lines; it sets ax->detected, source and resolution when it finds one.
  */
 #define SCAN_MAX_BLUR 0.98
 #define SCAN_STEP_DIV 128
 #define SCAN_SHARE 0.6
 #define SCAN_MIN_TILES 64
-#define SCAN_SPREAD 64
-#define SCAN_TRUE_SHARE 0.65
-#define SCAN_SPREAD_Z 2.0
-#define SCAN_SPREAD_MIN 16
-#define SCAN_KEEP RESAMPLING_MAX_CANDIDATES	/* one pass over all tiles */
 
-/* The share of candidate i's tiles that show it, judged[i] and yes[i] set. */
-static void scan_count(const signed char *shows, int nt, int ncand, int *judged, int *yes)
-{
-	int i, t;
-
-	for (i = 0; i < ncand; i++) {
-		const signed char *s = shows + (size_t)i * (size_t)nt;
-
-		for (t = 0, judged[i] = 0, yes[i] = 0; t < nt; t++) {
-			judged[i] += s[t] >= 0;
-			yes[i] += s[t] > 0;
-		}
-	}
-}
-
-/* The steps from lo to hi (every 'coarse') the subset of tiles does not rule out, best first: how many. */
-static int scan_spread(const struct plane_src *plane0, const uint8_t *mask, int a, int lo, int hi,
-		       int coarse, int *keep, struct error *err)
-{
-	int wx = plane0->w / CONFIRM_TILE, wy = plane0->h / CONFIRM_TILE, step = 1, nx, ny, nkeep = 0, m, i, j;
-	double kept[SCAN_KEEP];
-	struct resampling_axis probe;
-	signed char *shows;
-
-	while (((wx + step - 1) / step) * ((wy + step - 1) / step) > SCAN_SPREAD)
-		step++;
-	nx = (wx + step - 1) / step;
-	ny = (wy + step - 1) / step;
-	shows = malloc((size_t)nx * (size_t)ny * RESAMPLING_MAX_CANDIDATES);
-	if (!shows)
-		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	for (m = lo; m <= hi;) {
-		int judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
-
-		memset(&probe, 0, sizeof(probe));
-		for (; probe.ncand < RESAMPLING_MAX_CANDIDATES && m <= hi; m += coarse)
-			probe.cand[probe.ncand++] = m;
-		if (resampling_tiles_spread(plane0, mask, &probe, a, CONFIRM_TILE, step, nx, ny, shows, err)) {
-			free(shows);
-			return -1;
-		}
-		scan_count(shows, nx * ny, probe.ncand, judged, yes);
-		for (i = 0; i < probe.ncand; i++) {
-			double p = SCAN_TRUE_SHARE, share;
-
-			if (judged[i] < SCAN_SPREAD_MIN ||
-			    yes[i] < p * judged[i] - SCAN_SPREAD_Z * sqrt(p * (1.0 - p) * judged[i]))
-				continue;
-			share = (double)yes[i] / judged[i];
-			for (j = nkeep < SCAN_KEEP ? nkeep++ : SCAN_KEEP; j > 0 && kept[j - 1] < share; j--)
-				if (j < SCAN_KEEP) {
-					kept[j] = kept[j - 1];
-					keep[j] = keep[j - 1];
-				}
-			if (j < SCAN_KEEP) {
-				kept[j] = share;
-				keep[j] = probe.cand[i];
-			}
-		}
-	}
-	free(shows);
-	return nkeep;
-}
-
-/* Axis a, all its lines; it sets ax->detected, source and resolution when it finds one. */
 static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, struct error *err)
 {
@@ -289,7 +208,7 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 	int ny = (plane0->h + CONFIRM_TILE - 1) / CONFIRM_TILE, nt = nx * ny;
 	int lo = (int)ceil(blur * n / CONFIRM_MAX_SHARPER), hi = (int)floor(blur * n);
 	int coarse = n / SCAN_STEP_DIV > 1 ? n / SCAN_STEP_DIV : 1;
-	int best = -1, best_judged = 0, best_yes = 0, i, pass, kept[SCAN_KEEP], nkept;
+	int best = -1, best_judged = 0, best_yes = 0, m, i, t, pass;
 	struct resampling_axis probe;
 	signed char *shows;
 
@@ -297,42 +216,37 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 		return 0;
 	if (hi > n - n / 16)
 		hi = n - n / 16;	/* resampling.c's MAX_DIV: from 1.07x */
-	nkept = scan_spread(plane0, mask, a, lo, hi, coarse, kept, err);
-	if (nkept <= 0)
-		return nkept;
 	shows = malloc((size_t)nt * RESAMPLING_MAX_CANDIDATES);
 	if (!shows)
 		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	/* the kept steps on all tiles, then quarter steps about the best */
 	for (pass = 0; pass < 2 && (pass == 0 || best >= 0); pass++) {
-		int from = best - coarse / 2, to = best + coarse / 2, m = from;
-		int step = coarse / 4 > 1 ? coarse / 4 : 1;
+		int from = pass ? best - coarse / 2 : lo, to = pass ? best + coarse / 2 : hi;
+		int step = pass ? (coarse / 4 > 1 ? coarse / 4 : 1) : coarse;
 
-		while (pass == 0 ? m == from : m <= to) {
-			int judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
-
+		for (m = from; m <= to;) {
 			memset(&probe, 0, sizeof(probe));
-			if (pass == 0) {
-				for (; probe.ncand < nkept; probe.ncand++)
-					probe.cand[probe.ncand] = kept[probe.ncand];
-				m++;
-			} else {
-				for (; probe.ncand < RESAMPLING_MAX_CANDIDATES && m <= to; m += step)
-					probe.cand[probe.ncand++] = m;
-			}
-			if (resampling_tiles_candidates(plane0, mask, &probe, a, CONFIRM_TILE, CONFIRM_TILE, NULL,
-							nx, ny, shows, NULL, err)) {
+			for (; probe.ncand < RESAMPLING_MAX_CANDIDATES && m <= to; m += step)
+				probe.cand[probe.ncand++] = m;
+			if (resampling_tiles_candidates(plane0, mask, &probe, a, CONFIRM_TILE, CONFIRM_TILE,
+							NULL, nx, ny, shows, NULL, err)) {
 				free(shows);
 				return -1;
 			}
-			scan_count(shows, nt, probe.ncand, judged, yes);
-			for (i = 0; i < probe.ncand; i++)
-				if (judged[i] >= SCAN_MIN_TILES / 2 &&
-				    (best < 0 || (double)yes[i] * best_judged > (double)best_yes * judged[i])) {
-					best = probe.cand[i];
-					best_judged = judged[i];
-					best_yes = yes[i];
+			for (i = 0; i < probe.ncand; i++) {
+				const signed char *s = shows + (size_t)i * (size_t)nt;
+				int judged = 0, yes = 0;
+
+				for (t = 0; t < nt; t++) {
+					judged += s[t] >= 0;
+					yes += s[t] > 0;
 				}
+				if (judged >= SCAN_MIN_TILES / 2 &&
+				    (best < 0 || (double)yes * best_judged > (double)best_yes * judged)) {
+					best = probe.cand[i];
+					best_judged = judged;
+					best_yes = yes;
+				}
+			}
 		}
 	}
 	free(shows);
@@ -401,8 +315,6 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	if (i == ax->ncand) {
 		ax->detected = 0;
 		ax->resolution = 1.0;
-		if (!keep && scan_for_source(plane0, mask, ax, a, blur, err))
-			return -1;
 	}
 	return 0;
 }
@@ -456,6 +368,26 @@ static int scanned(const struct resampling_axis *ax, const struct resampling_axi
 }
 
 /*
+ * The scan can find an axis's source only where the map shows an
+ * enlargement or the axis alone is soft: the other axis found enlarged, or
+ * crisp (its blur part at least SCAN_MAX_BLUR; the WaterBottle's v-only
+ * enlargements read u 1.000).  A blur, a soft painting or a photo out of
+ * focus softens both axes alike and leaves no source the tiles confirm on
+ * either: measured (docs/measurements.md, "The WaterBottle's v"), the scan
+ * read the same on every blurred map and cost 3.4 to 4.3 times main's
+ * check CPU there.  Axis a was not confirmed though the DCT offered
+ * candidates (found); other is the other axis as confirmed so far.
+ */
+static int scan_if_allowed(const struct plane_src *plane0, const uint8_t *mask,
+			   struct resampling_axis *ax, const struct resampling_axis *found, int a,
+			   const double blur[2], const struct resampling_axis *other, struct error *err)
+{
+	if (ax->detected || !found->detected || !(other->detected || blur[!a] >= SCAN_MAX_BLUR))
+		return 0;
+	return scan_for_source(plane0, mask, ax, a, blur[a], err);
+}
+
+/*
  * Confirms the axes rs found enlarged, in place (an axis none of whose
  * candidates confirms is not enlarged, unless the tiles' scan finds its
  * source).
@@ -468,25 +400,41 @@ int sharpness_confirm(const struct plane_src *plane0, const uint8_t *mask,
 	/*
 	 * v first on all lines; u across it when it is enlarged; then v
 	 * again across u when u is (confirm_across).  An axis not enlarged
-	 * across is read on all lines, as it always was.  A v source that
-	 * only the tiles found (scan_for_source) is no DCT candidate: when u
-	 * does not confirm across it, u is judged on all lines as if v were
-	 * not enlarged (the WaterBottle's 1024 crop enlarged 1.25x in both
-	 * axes by Catmull-Rom and Lanczos-3: u's true 819 confirms on all
-	 * lines, not on the source's rows), and the re-confirmation of v
-	 * across u, which asks only the DCT's candidates, keeps it.  Never
-	 * for a replication's source (skin.tga's nearest 4x in v).
+	 * across is read on all lines, as it always was.  An axis no
+	 * candidate confirmed is scanned (scan_if_allowed) once the other is
+	 * known on all lines.  A v source that only the tiles found
+	 * (scan_for_source) is no DCT candidate: u is then judged across it
+	 * and, when it does not confirm there, on all lines as if v were not
+	 * enlarged (the WaterBottle's 1024 crop enlarged 1.25x in both axes
+	 * by Catmull-Rom and Lanczos-3: u's true 819 confirms on all lines,
+	 * not on the source's rows), and the re-confirmation of v across u,
+	 * which asks only the DCT's candidates, keeps it.  Never for a
+	 * replication's source (skin.tga's nearest 4x in v).
 	 */
 	found = *rs;
-	if (confirm_locally(plane0, mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, 0, err) ||
-	    (rs->v.detected ? confirm_across(plane0, mask, &rs->u, 0, blur[0], &rs->v, err)
-			    : confirm_locally(plane0, mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0,
-					      err)))
+	if (confirm_locally(plane0, mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, 0, err))
 		return -1;
-	if (!rs->u.detected && found.u.detected && scanned(&rs->v, &found.v)) {
-		rs->u = found.u;
-		if (confirm_locally(plane0, mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0, err))
+	if (rs->v.detected) {
+		if (confirm_across(plane0, mask, &rs->u, 0, blur[0], &rs->v, err))
 			return -1;
+	} else {
+		struct resampling_axis all;
+
+		if (confirm_locally(plane0, mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0, err) ||
+		    scan_if_allowed(plane0, mask, &rs->u, &found.u, 0, blur, &rs->v, err) ||
+		    scan_if_allowed(plane0, mask, &rs->v, &found.v, 1, blur, &rs->u, err))
+			return -1;
+		all = rs->u;
+		if (scanned(&rs->v, &found.v)) {
+			rs->u = found.u;
+			if (confirm_across(plane0, mask, &rs->u, 0, blur[0], &rs->v, err))
+				return -1;
+			if (!rs->u.detected && found.u.detected) {
+				rs->u = all;
+				if (scan_if_allowed(plane0, mask, &rs->u, &found.u, 0, blur, &rs->v, err))
+					return -1;
+			}
+		}
 	}
 	if (rs->u.detected && found.v.detected) {
 		struct resampling_axis first = rs->v;
