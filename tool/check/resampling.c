@@ -753,24 +753,28 @@ static void tile_line(const float *v, const float *k, int tile, double *acc)
 /*
  * The tiles for nf mirror frequencies f0[] at once (interpolation) or for
  * replication (nf 1, f0 unused): out[i * nx * ny + t].  The texels of a
- * tile line are gathered once for all of them.
+ * tile line are gathered once for all of them.  Tile t is the map's tile
+ * (t % nx, t / nx) times 'step' (1: every tile).
  */
 static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const struct resampling_axis *axis,
-		     const double *f0, int nf, int a, int tile, int span, const uint8_t *keep, int nx,
-		     int ny, signed char *out, float *phase, struct error *err)
+		     const double *f0, int nf, int a, int tile, int span, const uint8_t *keep, int step,
+		     int nx, int ny, signed char *out, float *phase, struct error *err)
 {
 	int w = plane0->w, h = plane0->h, t, i;
-	size_t nt = (size_t)nx * (size_t)ny;
+	size_t nt = (size_t)nx * (size_t)ny, texels = (size_t)w * (size_t)h;
 	float *k = malloc(2 * TILE_KERNELS * (size_t)tile * (size_t)nf * sizeof(float));
 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
 	for (i = 0; i < nf; i++)
 		tile_kernels(f0[i], tile, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)i);
-	#pragma omp parallel for schedule(dynamic, 1) if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
+	/* a spread subset reads only its tiles: a small pass runs on one thread (plane_src.h) */
+	if (step > 1)
+		texels = nt * (size_t)tile * (size_t)span;
+	#pragma omp parallel for schedule(dynamic, 1) if (texels >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
 		int tw = a ? span : tile, th = a ? tile : span;
-		int tx = t % nx, ty = t / nx, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
+		int tx = t % nx * step, ty = t / nx * step, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
 		double acc[RESAMPLING_MAX_CANDIDATES][TILE_ACC], same = 0.0, pairs = 0.0;
 		float line[256];
 
@@ -908,7 +912,7 @@ int resampling_tiles(const struct plane_src *plane0, const uint8_t *mask,
 {
 	double f0 = axis->source / (2.0 * (a ? plane0->h : plane0->w));
 
-	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, tile, NULL, nx, ny, out, NULL, err);
+	return tiles_run(plane0, mask, axis, &f0, 1, a, tile, tile, NULL, 1, nx, ny, out, NULL, err);
 }
 
 int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *mask,
@@ -921,5 +925,18 @@ int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *m
 
 	for (i = 0; i < axis->ncand; i++)
 		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
-	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, span, keep, nx, ny, out, phase, err);
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, span, keep, 1, nx, ny, out, phase, err);
+}
+
+int resampling_tiles_spread(const struct plane_src *plane0, const uint8_t *mask,
+			    const struct resampling_axis *axis, int a, int tile, int step, int nx, int ny,
+			    signed char *out, struct error *err)
+{
+	double f0[RESAMPLING_MAX_CANDIDATES];
+	int i;
+
+	for (i = 0; i < axis->ncand; i++)
+		f0[i] = axis->cand[i] / (2.0 * (a ? plane0->h : plane0->w));
+	return tiles_run(plane0, mask, axis, f0, axis->ncand, a, tile, tile, NULL, step, nx, ny, out, NULL,
+			 err);
 }

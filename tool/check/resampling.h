@@ -132,6 +132,15 @@ int resampling_tiles_candidates(const struct plane_src *plane0, const uint8_t *m
 				struct error *err);
 
 /*
+ * The same on a spread subset of the square tiles, every 'step'-th of them
+ * along both axes of the map: out[i * nx * ny + t] for tile (t % nx * step,
+ * t / nx * step).  No phases: a coarse pass judges shares only.
+ */
+int resampling_tiles_spread(const struct plane_src *plane0, const uint8_t *mask,
+			    const struct resampling_axis *axis, int a, int tile, int step, int nx, int ny,
+			    signed char *out, struct error *err);
+
+/*
  * How many of the nx * ny tiles that show a candidate (shows[t] > 0;
  * tiles 'tile' texels along axis a of n texels, laid out as
  * resampling_tiles_candidates lays them) show one source grid: their

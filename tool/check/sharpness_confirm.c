@@ -191,15 +191,89 @@ static int tiles_across(int n, int span, int whole)
  * SCAN_SHARE of the judged tiles, above CONFIRM_SHARE since it is the best
  * of up to n / SCAN_STEP_DIV + 4 tries.  Only in maps of at least
  * SCAN_MIN_TILES tiles: the statistic of a 256 crop's 16 tiles is too weak
- * for a maximum over that many tries.  The scan costs about as much as
- * confirming n / (4 SCAN_STEP_DIV) DCT candidate lists, so sharpness_confirm
- * runs it only where it can find something (scan_allowed).  Axis a, all
- * its lines; it sets ax->detected, source and resolution when it finds one.
+ * for a maximum over that many tries.
+ *
+ * The steps are ranked on a spread subset of at most SCAN_SPREAD tiles
+ * (every step-th tile along both axes of the map) and only the SCAN_KEEP
+ * best there are judged on all tiles (one pass): the subset's shares are
+ * no estimate of the map's (the WaterBottle's 1024 crop enlarged 1.5x in v
+ * by Lanczos-3: 683 in 17 of 34 judged tiles of its subset, 101 of 151 of
+ * all), but in every enlargement measured the true source ranked first
+ * (docs/measurements.md, "The WaterBottle's v").  The quarter steps are
+ * tried only about a best that shows in CONFIRM_SHARE of all the tiles:
+ * they moved the share by at most 0.02 (its bin is 4 quarter steps wide),
+ * so a best under that cannot reach SCAN_SHARE.  Axis a, all its lines;
+ * it sets ax->detected, source and resolution when it finds one.
  */
 #define SCAN_MAX_BLUR 0.98
 #define SCAN_STEP_DIV 128
 #define SCAN_SHARE 0.6
 #define SCAN_MIN_TILES 64
+#define SCAN_SPREAD 64
+#define SCAN_KEEP RESAMPLING_MAX_CANDIDATES	/* one pass over all tiles */
+
+/* judged[i] and yes[i]: how many tiles can tell, and show, probe candidate i */
+static void scan_count(const signed char *shows, int nt, int ncand, int *judged, int *yes)
+{
+	int i, t;
+
+	for (i = 0; i < ncand; i++) {
+		const signed char *s = shows + (size_t)i * (size_t)nt;
+
+		for (t = 0, judged[i] = 0, yes[i] = 0; t < nt; t++) {
+			judged[i] += s[t] >= 0;
+			yes[i] += s[t] > 0;
+		}
+	}
+}
+
+/* The up to SCAN_KEEP steps from lo to hi (every 'coarse') the subset shows most, best first: how many. */
+static int scan_spread(const struct plane_src *plane0, const uint8_t *mask, int a, int lo, int hi,
+		       int coarse, int *kept, struct error *err)
+{
+	int wx = plane0->w / CONFIRM_TILE, wy = plane0->h / CONFIRM_TILE, step = 1, nx, ny, nkept = 0, m, i, j;
+	double share[SCAN_KEEP];
+	struct resampling_axis probe;
+	signed char *shows;
+
+	while (((wx + step - 1) / step) * ((wy + step - 1) / step) > SCAN_SPREAD)
+		step++;
+	nx = (wx + step - 1) / step;
+	ny = (wy + step - 1) / step;
+	shows = malloc((size_t)nx * (size_t)ny * RESAMPLING_MAX_CANDIDATES);
+	if (!shows)
+		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
+	for (m = lo; m <= hi;) {
+		int judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
+
+		memset(&probe, 0, sizeof(probe));
+		for (; probe.ncand < RESAMPLING_MAX_CANDIDATES && m <= hi; m += coarse)
+			probe.cand[probe.ncand++] = m;
+		if (resampling_tiles_spread(plane0, mask, &probe, a, CONFIRM_TILE, step, nx, ny, shows, err)) {
+			free(shows);
+			return -1;
+		}
+		scan_count(shows, nx * ny, probe.ncand, judged, yes);
+		for (i = 0; i < probe.ncand; i++) {
+			double s = judged[i] > 0 ? (double)yes[i] / judged[i] : 0.0;
+
+			if (yes[i] == 0)
+				continue;
+			/* insert, best first; ties keep the smaller source first */
+			for (j = nkept < SCAN_KEEP ? nkept++ : SCAN_KEEP; j > 0 && share[j - 1] < s; j--)
+				if (j < SCAN_KEEP) {
+					share[j] = share[j - 1];
+					kept[j] = kept[j - 1];
+				}
+			if (j < SCAN_KEEP) {
+				share[j] = s;
+				kept[j] = probe.cand[i];
+			}
+		}
+	}
+	free(shows);
+	return nkept;
+}
 
 static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, struct error *err)
@@ -207,8 +281,8 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 	int n = a ? plane0->h : plane0->w, nx = (plane0->w + CONFIRM_TILE - 1) / CONFIRM_TILE;
 	int ny = (plane0->h + CONFIRM_TILE - 1) / CONFIRM_TILE, nt = nx * ny;
 	int lo = (int)ceil(blur * n / CONFIRM_MAX_SHARPER), hi = (int)floor(blur * n);
-	int coarse = n / SCAN_STEP_DIV > 1 ? n / SCAN_STEP_DIV : 1;
-	int best = -1, best_judged = 0, best_yes = 0, m, i, t, pass;
+	int coarse = n / SCAN_STEP_DIV > 1 ? n / SCAN_STEP_DIV : 1, fine = coarse / 4 > 1 ? coarse / 4 : 1;
+	int best = -1, best_judged = 0, best_yes = 0, i, m, pass, kept[SCAN_KEEP], nkept;
 	struct resampling_axis probe;
 	signed char *shows;
 
@@ -216,38 +290,39 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 		return 0;
 	if (hi > n - n / 16)
 		hi = n - n / 16;	/* resampling.c's MAX_DIV: from 1.07x */
+	nkept = scan_spread(plane0, mask, a, lo, hi, coarse, kept, err);
+	if (nkept <= 0)
+		return nkept;
 	shows = malloc((size_t)nt * RESAMPLING_MAX_CANDIDATES);
 	if (!shows)
 		return error_set(err, ERR_NOMEM, "out of memory measuring tiles");
-	for (pass = 0; pass < 2 && (pass == 0 || best >= 0); pass++) {
-		int from = pass ? best - coarse / 2 : lo, to = pass ? best + coarse / 2 : hi;
-		int step = pass ? (coarse / 4 > 1 ? coarse / 4 : 1) : coarse;
+	/* pass 0: the kept steps on all tiles; then the quarter steps about the best */
+	for (pass = 0, m = 0; pass < 2; pass++) {
+		int judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES], centre = best;
 
-		for (m = from; m <= to;) {
-			memset(&probe, 0, sizeof(probe));
-			for (; probe.ncand < RESAMPLING_MAX_CANDIDATES && m <= to; m += step)
-				probe.cand[probe.ncand++] = m;
-			if (resampling_tiles_candidates(plane0, mask, &probe, a, CONFIRM_TILE, CONFIRM_TILE,
-							NULL, nx, ny, shows, NULL, err)) {
-				free(shows);
-				return -1;
-			}
-			for (i = 0; i < probe.ncand; i++) {
-				const signed char *s = shows + (size_t)i * (size_t)nt;
-				int judged = 0, yes = 0;
-
-				for (t = 0; t < nt; t++) {
-					judged += s[t] >= 0;
-					yes += s[t] > 0;
-				}
-				if (judged >= SCAN_MIN_TILES / 2 &&
-				    (best < 0 || (double)yes * best_judged > (double)best_yes * judged)) {
-					best = probe.cand[i];
-					best_judged = judged;
-					best_yes = yes;
-				}
-			}
+		memset(&probe, 0, sizeof(probe));
+		if (pass == 0)
+			for (; probe.ncand < nkept; probe.ncand++)
+				probe.cand[probe.ncand] = kept[probe.ncand];
+		else if (best >= 0 && best_yes >= CONFIRM_SHARE * best_judged)
+			for (m = centre - coarse / 2; m <= centre + coarse / 2; m += fine)
+				if (m != centre && probe.ncand < RESAMPLING_MAX_CANDIDATES)
+					probe.cand[probe.ncand++] = m;
+		if (!probe.ncand)
+			break;
+		if (resampling_tiles_candidates(plane0, mask, &probe, a, CONFIRM_TILE, CONFIRM_TILE, NULL, nx,
+						ny, shows, NULL, err)) {
+			free(shows);
+			return -1;
 		}
+		scan_count(shows, nt, probe.ncand, judged, yes);
+		for (i = 0; i < probe.ncand; i++)
+			if (judged[i] >= SCAN_MIN_TILES / 2 &&
+			    (best < 0 || (double)yes[i] * best_judged > (double)best_yes * judged[i])) {
+				best = probe.cand[i];
+				best_judged = judged[i];
+				best_yes = yes[i];
+			}
 	}
 	free(shows);
 	if (best >= 0 && best_yes >= SCAN_SHARE * best_judged) {
