@@ -444,20 +444,25 @@ static int scanned(const struct resampling_axis *ax, const struct resampling_axi
 
 /*
  * The scan can find an axis's source only where the map shows an
- * enlargement or the axis alone is soft: the other axis found enlarged, or
- * crisp (its blur part at least SCAN_MAX_BLUR; the WaterBottle's v-only
- * enlargements read u 1.000).  A blur, a soft painting or a photo out of
- * focus softens both axes alike and leaves no source the tiles confirm on
- * either: measured (docs/measurements.md, "The WaterBottle's v"), the scan
- * read the same on every blurred map and cost 3.4 to 4.3 times main's
- * check CPU there.  Axis a was not confirmed though the DCT offered
- * candidates (found); other is the other axis as confirmed so far.
+ * enlargement or the axis is softer than the other: the other axis found
+ * enlarged, or full (its blur part at least SCAN_OTHER_FULL, the issue's
+ * 10% from 1: the WaterBottle's v-only enlargements read u 1.000; where
+ * both axes were enlarged and the DCT saw neither, the axis of long edges
+ * read 0.95 to 0.97, its lines alike).  A blur, a soft painting or a photo
+ * out of focus softens both axes alike and leaves no source the tiles
+ * confirm on either: measured (docs/measurements.md, "The WaterBottle's
+ * v"), the scan read the same on every blurred map, at 3.4 to 4.3 times
+ * main's check CPU, and the WaterBottle blurred 3x3 reads 0.69 and 0.73.
+ * Axis a was not confirmed though the DCT offered candidates (found);
+ * other is the other axis as confirmed so far.
  */
+#define SCAN_OTHER_FULL 0.9
+
 static int scan_if_allowed(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, const struct resampling_axis *found, int a,
 			   const double blur[2], const struct resampling_axis *other, struct error *err)
 {
-	if (ax->detected || !found->detected || !(other->detected || blur[!a] >= SCAN_MAX_BLUR))
+	if (ax->detected || !found->detected || !(other->detected || blur[!a] >= SCAN_OTHER_FULL))
 		return 0;
 	return scan_for_source(plane0, mask, ax, a, blur[a], err);
 }
