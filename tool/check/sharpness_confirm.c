@@ -202,8 +202,19 @@ static int tiles_across(int n, int span, int whole)
  * (docs/measurements.md, "The WaterBottle's v").  The quarter steps are
  * tried only about a best that shows in CONFIRM_SHARE of all the tiles:
  * they moved the share by at most 0.02 (its bin is 4 quarter steps wide),
- * so a best under that cannot reach SCAN_SHARE.  Axis a, all its lines;
- * it sets ax->detected, source and resolution when it finds one.
+ * so a best under that cannot reach SCAN_SHARE.
+ *
+ * Nor is a best near a JPEG grid harmonic n u / 8 of the coefficients a
+ * quantiser zeroes taken (resampling_grid_harmonic, blocky or not, as
+ * weak_mirror_agrees): the grid's mirror shows in the tiles as an
+ * enlargement's does, and the scan's best lands anywhere on the tiles'
+ * broad peak about it, so within half a coarse step more.  Measured on
+ * the held-out photos (tests/bench/resolution_heldout.sh, TUNE; 2560x1600
+ * JPEGs, v read 1.000): bests 320 of 512 (0 off 5 n / 8) and 638 and 637
+ * of 1024 (2 and 3 off) in 62 to 78% of the tiles, all three found
+ * enlarged without this rule; the WaterBottle's true sources lie 43 or
+ * more from a harmonic.  Axis a, all its lines; it sets ax->detected,
+ * source and resolution when it finds one.
  */
 #define SCAN_MAX_BLUR 0.98
 #define SCAN_STEP_DIV 128
@@ -275,6 +286,17 @@ static int scan_spread(const struct plane_src *plane0, const uint8_t *mask, int 
 	return nkept;
 }
 
+/* c lies within reach of an index resampling_grid_harmonic calls a JPEG grid harmonic */
+static int scan_at_grid(int c, int n, int reach)
+{
+	int d;
+
+	for (d = 0; d <= reach; d++)
+		if (resampling_grid_harmonic(c - d, n) || resampling_grid_harmonic(c + d, n))
+			return 1;
+	return 0;
+}
+
 static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, struct error *err)
 {
@@ -325,7 +347,7 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 			}
 	}
 	free(shows);
-	if (best >= 0 && best_yes >= SCAN_SHARE * best_judged) {
+	if (best >= 0 && best_yes >= SCAN_SHARE * best_judged && !scan_at_grid(best, n, coarse / 2)) {
 		ax->detected = 1;
 		ax->source = best;
 		ax->resolution = (double)best / n;
