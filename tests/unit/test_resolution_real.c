@@ -1180,6 +1180,50 @@ static void lee_tangent_1024_non_interpolating(void)
 }
 
 /*
+ * The WaterBottle base colour's 1024 centre crop (horizontal bands, decals
+ * and label text on flat paint) enlarged along v only (issue 9.1, the
+ * WaterBottle's v): the long edges across v leave the DCT a comb of false
+ * sources (240, 295, 322, 459) and none at the true one, which the tiles
+ * show in about two thirds of them (Lanczos-3 1.5x: 688 in 101 of 151;
+ * sharpness_confirm.c, scan_for_source; u reads 1.000, full, so v is
+ * scanned).  Before, v read its blur part: 0.861 and
+ * 0.933 for 0.667 (Lanczos-3, Catmull-Rom 1.5x), 0.559 for 0.333
+ * (Lanczos-3 3x).  v must read 1 / factor within the issue's 10% and be
+ * found enlarged; u, not enlarged (these kernels interpolate: the crop's
+ * u, 1.000), at least 0.9.
+ */
+static void water_bottle_1024_v_only(void)
+{
+	static const struct { const char *filter; int m; } cases[] = {
+		{ "lanczos3", 683 }, { "catmull-rom", 683 }, { "lanczos3", 341 },
+	};
+	struct image map = { 0 }, small = { 0 }, up = { 0 };
+	struct error err = ERROR_INIT;
+	int n = 1024, i;
+
+	if (!crop_sized("water-bottle/original/glTF/PF_WaterBottle_MR_baseColor.png", 512, 512, n, &map))
+		TEST_SKIP("no WaterBottle base colour in %s", test_data_dir());
+	for (i = 0; i < (int)(sizeof(cases) / sizeof(cases[0])); i++) {
+		struct sharpness_result r;
+
+		CHECK_OK(image_resize(&map, n, cases[i].m, "lanczos3", &small, &err), &err);
+		CHECK_OK(image_resize(&small, n, n, cases[i].filter, &up, &err), &err);
+		to_8bit(&up);
+		if (!measure_stored(&up, 0, &r)) {
+			printf("  WaterBottle 1024, %s v only from %d: u %.3f, v %.3f%s\n", cases[i].filter,
+			       cases[i].m, r.effective_resolution_uv[0], r.effective_resolution_uv[1],
+			       r.axis[1].resampled ? " (enlarged)" : "");
+			CHECK(r.effective_resolution_uv[0] >= 0.9);
+			CHECK(within(r.effective_resolution_uv[1], (double)cases[i].m / n));
+			CHECK(r.axis[1].resampled);
+		}
+		image_release(&small);
+		image_release(&up);
+	}
+	image_release(&map);
+}
+
+/*
  * The guard of the small-enlargement rule at the JPEG grid (sharpness_confirm.c,
  * weak_mirror_agrees): a 1/f^2 source (white noise over six octaves, each
  * blurred with sigma 0.45 * 2^o and weighted by it: equal energy per
@@ -1368,6 +1412,7 @@ int main(int argc, char **argv)
 			T(tangent_map_jpeg_grid),
 			T(lee_tangent_1024_non_interpolating),
 			T(weak_rule_not_at_the_jpeg_grid),
+			T(water_bottle_1024_v_only),
 			T(soft_face_enlarged),
 			T(soft_noise_enlarged),
 		};
