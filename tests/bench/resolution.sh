@@ -5,10 +5,11 @@
 # (each map cropped to min(CROP, its size): the 256 and 512 maps whole;
 # 512 under BENCH_QUICK); the originals sweep (crops of 256, 512, 1024 of
 # every colour map at a 3 x 3 grid of offsets, each should read >= 0.9 on
-# both axes), and the same of the normal map apart; then four 2048 maps
-# as check reads them (an original, it blurred, a v-only and a both-axes
-# enlargement), the Lee tangent map enlarged 1.25x by Mitchell, and
-# sergei's face.tga enlarged 1.25x by Lanczos-3 and triangle, with the
+# both axes), and the same of the normal map apart; then five 2048 maps
+# as check reads them (an original, it blurred, it blurred along v only, a
+# v-only and a both-axes enlargement), the Lee tangent map enlarged 1.25x
+# by Mitchell, sergei's face.tga enlarged 1.25x by Lanczos-3 and triangle,
+# and the WaterBottle's 1024 crop enlarged 1.5x in v only, with the
 # sharpness measure's CPU.
 #
 #   sh tests/bench/resolution.sh BUILD FRAGMENT.md      (run.sh calls it)
@@ -83,6 +84,17 @@ oiiotool "$TANGENT" --resize:filter=lanczos3 819x819 --resize:filter=mitchell 10
 # compared (resampling_in_phase; docs/measurements.md, "Long straight
 # edges", issue 9.1): the cost of that rule.
 oiiotool "$BOTTLE" --blur 9x9 -o "$W/full/head_bottle_blur_diffuse.png" || bench_die "oiiotool failed"
+# The tiles' scan for a source the DCT cannot see (sharpness_confirm.c,
+# scan_for_source; docs/measurements.md, "The WaterBottle's v", issue
+# 9.1): the WaterBottle's 1024 centre crop enlarged 1.5x along v only by
+# Lanczos-3, whose v source only the scan finds, and the WaterBottle
+# blurred along v only, which the scan cannot help but must try (u reads
+# full): what it costs where it finds and where it does not.  The blurred
+# map above softens both axes and is not scanned.
+oiiotool "$BOTTLE" --cut 1024x1024+512+512 --resize:filter=lanczos3 1024x683 \
+	--resize:filter=lanczos3 1024x1024 -d uint8 -o "$W/full/head_bottle_v15_diffuse.png" ||
+	bench_die "oiiotool failed"
+oiiotool "$BOTTLE" --blur 1x9 -o "$W/full/head_bottle_vblur_diffuse.png" || bench_die "oiiotool failed"
 # sergei's face.tga (256, a soft original, flagged) enlarged 1.25x by
 # Lanczos-3 and triangle: an axis found enlarged reads what its source
 # reads when that is clearly less than m / n (sharpness_source.c,
@@ -92,8 +104,9 @@ oiiotool "$FACE" --resize:filter=lanczos3 320x320 -o "$W/full/head_face_l125_dif
 	bench_die "oiiotool failed"
 oiiotool "$FACE" --resize:filter=triangle 320x320 -o "$W/full/head_face_t125_diffuse.png" ||
 	bench_die "oiiotool failed"
-FULL="head_bottle_diffuse head_bottle_blur_diffuse head_bottle_v2_diffuse head_col_2x_diffuse
-head_tangent_m125_normal head_face_l125_diffuse head_face_t125_diffuse"
+FULL="head_bottle_diffuse head_bottle_blur_diffuse head_bottle_vblur_diffuse head_bottle_v2_diffuse
+head_col_2x_diffuse head_tangent_m125_normal head_face_l125_diffuse head_face_t125_diffuse
+head_bottle_v15_diffuse"
 for m in $FULL; do
 	: >"$W/full/$m.all" && : >"$W/full/$m.off"
 done
@@ -140,6 +153,9 @@ median_cpu() { awk '/^[0-9]/ { print $1 + $2 }' "$1" | sort -n | awk '{ v[NR] = 
 	echo "    oiiotool Infinite-Level_02_Tangent_SmoothUV.jpg --resize:filter=lanczos3 819x819 \\"
 	echo "        --resize:filter=mitchell 1024x1024 -d uint8 -o head_tangent_m125_normal.png"
 	echo "    oiiotool face.tga --resize:filter=lanczos3 320x320 -o head_face_l125_diffuse.png   # and triangle: _t125"
+	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --blur 1x9 -o head_bottle_vblur_diffuse.png"
+	echo "    oiiotool PF_WaterBottle_MR_baseColor.png --cut 1024x1024+512+512 --resize:filter=lanczos3 1024x683 \\"
+	echo "        --resize:filter=lanczos3 1024x1024 -d uint8 -o head_bottle_v15_diffuse.png"
 	echo
 	echo "| map | reading | sharpness CPU, s |"
 	echo "|---|---|---:|"
