@@ -473,8 +473,9 @@ static int scanned(const struct resampling_axis *ax, const struct resampling_axi
  * read 0.95 to 0.97, its lines alike).  A blur, a soft painting or a photo
  * out of focus softens both axes alike and leaves no source the tiles
  * confirm on either: measured (docs/measurements.md, "The WaterBottle's
- * v"), the scan read the same on every blurred map, at 3.4 to 4.3 times
- * main's check CPU, and the WaterBottle blurred 3x3 reads 0.69 and 0.73.
+ * v"), a scan of every soft axis read the same on every blurred map, at
+ * 3.4 to 4.3 times the check CPU, and the WaterBottle blurred 3x3 reads
+ * 0.69 and 0.73, under SCAN_OTHER_FULL.
  * Axis a was not confirmed though the DCT offered candidates (found);
  * other is the other axis as confirmed so far.
  */
