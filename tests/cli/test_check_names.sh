@@ -32,7 +32,8 @@ NRM_hero.png:normal Hero_AO.png:ao Hero_Occlusion.png:ao Hero_Mixed_AO.png:ao T_
 rock_arm_2k.png:orm Hero_OcclusionRoughMetal.png:orm Hero_occlusionRoughnessMetallic.png:orm
 Hero_metallicRoughness.png:orm Hero_S.png:specular Hero_Spec.tga:specular Hero_Mask.png:mask
 Hero_Metallic.png:metallic Hero_Roughness.png:roughness
-Hero_Dirt.png:None Hero_Nose.png:None abnormal.png:None Collar.png:None Body_tex_003.jpg:None head.tga:None"
+head.tga:diffuse face02.png:diffuse
+Hero_Dirt.png:None Hero_Nose.png:None abnormal.png:None Collar.png:None Body_tex_003.jpg:None faceplate.png:None"
 for e in $expected; do map "names/${e%%:*}"; done
 map names/sub/Deep_D.png
 map names/.git/Hidden_D.png
@@ -46,9 +47,11 @@ for e in $expected; do case " $got " in *" $e "*) ;; *) missing="$missing $e" ;;
 check "names: every convention gives its role, the near misses none (wrong:${missing:- none})" [ -z "$missing" ]
 check "names: the six without a map role are 'not checked', a warning, in summary.not_checked" \
 	test "$(json_get names.json "(r['summary']['not_checked'], sorted(f['path'].split('/')[-1] for f in r['files'] if not f['checked']), all([d['severity'] for d in f['findings'] if d['check'] == 'unchecked'] == ['warning'] for f in r['files'] if not f['checked']))")" = \
-	"(6, ['Body_tex_003.jpg', 'Collar.png', 'Hero_Dirt.png', 'Hero_Nose.png', 'abnormal.png', 'head.tga'], True)"
-check "names: head.tga keeps its material role (face), its words are in the message" \
-	test "$(json_get names.json "[(f['material_role'], 'words of its name: head' in f['findings'][-1]['message']) for f in r['files'] if f['path'].endswith('head.tga')]")" = "[('face', True)]"
+	"(6, ['Body_tex_003.jpg', 'Collar.png', 'Hero_Dirt.png', 'Hero_Nose.png', 'abnormal.png', 'faceplate.png'], True)"
+check "names: a part's name alone (id Tech 3's head.tga, Colobot's face02.png) is that part's diffuse map" \
+	test "$(json_get names.json "[(f['path'].split('/')[-1], f['role'], f['material_role'], f['checked']) for f in r['files'] if f['path'].split('/')[-1] in ('head.tga', 'face02.png')]")" = "[('face02.png', 'diffuse', 'face', True), ('head.tga', 'diffuse', 'face', True)]"
+check "names: faceplate.png keeps no material role, its words are in the message" \
+	test "$(json_get names.json "[(f['material_role'], 'words of its name: faceplate' in f['findings'][-1]['message']) for f in r['files'] if f['path'].endswith('faceplate.png')]")" = "[(None, True)]"
 check "names: a run with checked files exits by its findings (0 or 1), not 3" sh -c "[ $rc -le 1 ] && [ ! -s stderr.txt ]"
 
 # ---- not checked: every format says so, and nothing checked is exit 1 ----------
@@ -234,18 +237,18 @@ check "real data: every file is checked with a role, or reported not checked; no
 	test "$(json_get shipped.json "all((f['checked'] and f['role']) or (not f['checked'] and [d for d in f['findings'] if d['check'] == 'unchecked']) or f['error'] for f in r['files']) and len(r['files']) == 15")" = True
 check "real data: the roles their names give" \
 	test "$(json_get shipped.json "' '.join(f['path'].split('/')[-1] + ':' + str(f['role']) for f in r['files'] if f['role'])")" = \
-	"Infinite-Level_02_Tangent_SmoothUV.jpg:normal Map-COL.jpg:diffuse Map-SPEC.jpg:specular PF_WaterBottle_MR_baseColor.png:diffuse PF_WaterBottle_MR_normal.png:normal PF_WaterBottle_MR_occlusionRoughnessMetallic.png:orm technicalFabricSmall_basecolor_256.png:diffuse technicalFabricSmall_normal_256.png:normal technicalFabricSmall_orm_256.png:orm"
-check "real data: the six no name gives a map role are reported not checked" \
+	"Infinite-Level_02_Tangent_SmoothUV.jpg:normal Map-COL.jpg:diffuse Map-SPEC.jpg:specular PF_WaterBottle_MR_baseColor.png:diffuse PF_WaterBottle_MR_normal.png:normal PF_WaterBottle_MR_occlusionRoughnessMetallic.png:orm face.tga:diffuse hairs.tga:diffuse skin.tga:diffuse technicalFabricSmall_basecolor_256.png:diffuse technicalFabricSmall_normal_256.png:normal technicalFabricSmall_orm_256.png:orm"
+check "real data: the three no name gives a map role are reported not checked" \
 	test "$(json_get shipped.json "(r['summary']['not_checked'], sorted(f['path'].split('/')[-1] for f in r['files'] if not f['checked']))")" = \
-	"(6, ['Infinite-Level_02_Disp_NoSmoothUV-4096.jpg', 'PF_WaterBottle_MR_emissive.png', 'face.tga', 'hairs.tga', 'skin.tga', 'technicalFabricSmall_sheen_256.png'])"
+	"(3, ['Infinite-Level_02_Disp_NoSmoothUV-4096.jpg', 'PF_WaterBottle_MR_emissive.png', 'technicalFabricSmall_sheen_256.png'])"
 "$L" check --format json "$DATA/openarena-sergei/obj/sergei.obj" >sergei.json 2>/dev/null
 check "real data: sergei.obj's MTL makes its TGAs diffuse maps, checked over its UVs (coverage < 1)" \
 	test "$(json_get sergei.json "[(f['path'].split('/')[-1], f['role'], f['material'], f['measurements']['coverage'] < 0.8) for f in r['files']]")" = \
 	"[('skin.tga', 'diffuse', 'skin', True), ('face.tga', 'diffuse', 'face', True), ('hairs.tga', 'diffuse', 'hairs', True)]"
 "$L" check --format json "$DATA/openarena-sergei" >sergei_folder.json 2>/dev/null
-check "real data: the sergei folder as it ships: obj/sergei.obj's MTL makes original/*.tga diffuse maps of their materials; the PNG copies no name gives a role are not checked" \
+check "real data: the sergei folder as it ships: obj/sergei.obj's MTL makes original/*.tga diffuse maps of their materials; the PNG copies are diffuse maps by their names alone, with no material; check_render.png is not checked" \
 	test "$(json_get sergei_folder.json "[(f['path'].split('openarena-sergei/')[-1], f['role'], f['material']) for f in r['files']]")" = \
-	"[('original/skin.tga', 'diffuse', 'skin'), ('original/face.tga', 'diffuse', 'face'), ('original/hairs.tga', 'diffuse', 'hairs'), ('check_render.png', None, None), ('textures_png/face.png', None, None), ('textures_png/hairs.png', None, None), ('textures_png/skin.png', None, None)]"
+	"[('original/skin.tga', 'diffuse', 'skin'), ('original/face.tga', 'diffuse', 'face'), ('original/hairs.tga', 'diffuse', 'hairs'), ('check_render.png', None, None), ('textures_png/face.png', 'diffuse', None), ('textures_png/hairs.png', 'diffuse', None), ('textures_png/skin.png', 'diffuse', None)]"
 B=$DATA/water-bottle
 printf '[asset]\nmesh = %s\n[material M_WaterBottle_MR]\ndiffuse = %s\norm = %s\n' "$B/obj/WaterBottle.obj" \
 	"$B/original/glTF/PF_WaterBottle_MR_baseColor.png" "$B/original/glTF/PF_WaterBottle_MR_occlusionRoughnessMetallic.png" >bottle.asset

@@ -282,17 +282,23 @@ static void test_conventions(void)
 		{ "d_hero.png", MAP_DIFFUSE },
 		/* the word nearest the end wins, the longer one on a tie */
 		{ "Hero_Metal_D.png", MAP_DIFFUSE }, { "Hero_Arm_N.png", MAP_NORMAL }, { "Hero_Diff_Mask.png", MAP_MASK },
+		/* id Tech 3 and Colobot: a part's name alone, numbered or not, is its colour map */
+		{ "head.tga", MAP_DIFFUSE }, { "face.tga", MAP_DIFFUSE }, { "skin.tga", MAP_DIFFUSE },
+		{ "hairs.tga", MAP_DIFFUSE }, { "textures_png/Face.PNG", MAP_DIFFUSE }, { "face02.png", MAP_DIFFUSE },
+		{ "face_n.tga", MAP_NORMAL }, { "face_mask.png", MAP_MASK }, { "skin_s.tga", MAP_SPECULAR },
+		{ "Hero_Face.png", MAP_ROLE_NONE }, { "face2x.png", MAP_ROLE_NONE }, { "faceplate.png", MAP_ROLE_NONE },
+		{ "face_old.png", MAP_ROLE_NONE }, { "interface.png", MAP_ROLE_NONE },
 		/* near misses: a role word inside another word is no role */
 		{ "Hero_Dirt.png", MAP_ROLE_NONE }, { "Hero_Nose.png", MAP_ROLE_NONE }, { "abnormal.png", MAP_ROLE_NONE },
 		{ "Collar.png", MAP_ROLE_NONE }, { "chaos.png", MAP_ROLE_NONE }, { "Boots.png", MAP_ROLE_NONE },
-		{ "Body_tex_003.jpg", MAP_ROLE_NONE }, { "head.tga", MAP_ROLE_NONE }, { "Hero_Dark.png", MAP_ROLE_NONE },
+		{ "Body_tex_003.jpg", MAP_ROLE_NONE }, { "Hero_Dark.png", MAP_ROLE_NONE },
 		{ "Spectre.png", MAP_ROLE_NONE }, { "Mascot.png", MAP_ROLE_NONE }, { "Disp_4096.jpg", MAP_ROLE_NONE },
 	};
 	static const struct { const char *name; enum material_role role; } materials[] = {
 		{ "head.tga", MATERIAL_FACE }, { "Hero_Face_D.png", MATERIAL_FACE }, { "hairs.tga", MATERIAL_HAIR },
 		{ "skin.tga", MATERIAL_SKIN }, { "technicalFabricSmall_basecolor_256.png", MATERIAL_CLOTH },
 		{ "surface_col.png", MATERIAL_ROLE_NONE }, { "chair_d.png", MATERIAL_ROLE_NONE },
-		{ "Forehead_D.png", MATERIAL_ROLE_NONE },
+		{ "Forehead_D.png", MATERIAL_ROLE_NONE }, { "face02.png", MATERIAL_FACE },
 	};
 	struct rules r;
 	struct error err = ERROR_INIT;

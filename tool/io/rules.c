@@ -183,9 +183,9 @@ static int check_section_end(struct load_ctx *c)
 
 	if (c->section_kind == 2) {
 		ro = &c->r->roles[c->r->nroles - 1];
-		if (ro->nmatch == 0 && ro->nwords == 0)
+		if (ro->nmatch == 0 && ro->nwords == 0 && ro->nalone == 0)
 			return error_set(c->err, ERR_FORMAT,
-					 "%s:%d: role section matches no files (give 'words' or 'match')",
+					 "%s:%d: role section matches no files (give 'words', 'alone' or 'match')",
 					 c->file, ro->line);
 		return 0;
 	}
@@ -355,6 +355,11 @@ static int role_key(struct load_ctx *c, const char *name, const char *value)
 	if (!strcmp(name, "words"))
 		return split_words(c, value, &ro->words, &ro->nwords) ||
 		       normalise_words(c, ro->words, before, ro->nwords);
+	if (!strcmp(name, "alone")) {
+		before = ro->nalone;
+		return split_words(c, value, &ro->alone, &ro->nalone) ||
+		       normalise_words(c, ro->alone, before, ro->nalone);
+	}
 	if (!strcmp(name, "channels")) {
 		char why[160];
 
@@ -367,7 +372,7 @@ static int role_key(struct load_ctx *c, const char *name, const char *value)
 		return 0;
 	}
 	return error_set(c->err, ERR_FORMAT,
-			 "%s:%d: unknown key '%s' in a [role] section ('words', 'match', 'channels')",
+			 "%s:%d: unknown key '%s' in a [role] section ('words', 'alone', 'match', 'channels')",
 			 c->file, c->line, name);
 }
 
@@ -550,6 +555,7 @@ static void drop_from(struct rules *r, int nrules, int nroles, int nfiles)
 		r->nroles--;
 		free_words(r->roles[r->nroles].match, r->roles[r->nroles].nmatch);
 		free_words(r->roles[r->nroles].words, r->roles[r->nroles].nwords);
+		free_words(r->roles[r->nroles].alone, r->roles[r->nroles].nalone);
 	}
 	while (r->nfiles > nfiles)
 		free(r->files[--r->nfiles]);
@@ -615,6 +621,7 @@ void rules_release(struct rules *r)
 	for (i = 0; i < r->nroles; i++) {
 		free_words(r->roles[i].match, r->roles[i].nmatch);
 		free_words(r->roles[i].words, r->roles[i].nwords);
+		free_words(r->roles[i].alone, r->roles[i].nalone);
 	}
 	free_words(r->files, r->nfiles);
 	free(r->rules);
@@ -710,17 +717,30 @@ int rules_words_match(char words[][32], int nwords, const char *word)
 	return words_match_at(words, nwords, word, &end, &span);
 }
 
+/* The name is one of the words alone, or one of them and a number ("face", "face02"). */
+static int alone_matches(char **alone, int nalone, char words[][32], int nwords)
+{
+	int i;
+
+	if (nwords == 2 && words[1][strspn(words[1], "0123456789")] == '\0')
+		nwords = 1;
+	for (i = 0; i < nalone && nwords == 1; i++)
+		if (!strcmp(alone[i], words[0]))
+			return 1;
+	return 0;
+}
+
 /*
  * How well a [role] section matches: 0 not at all, else *end and *span of
- * its best word run.  A glob matches the whole name, so it ranks after
- * every word (end = nwords + 1).
+ * its best word run.  A glob or an 'alone' word matches the whole name, so
+ * it ranks after every word (end = nwords + 1).
  */
 static int role_matches(const struct rule_role *ro, const char *path, char words[][32], int nwords,
 			int *end, int *span)
 {
 	int i, e = 0, sp = 0, found = 0;
 
-	if (any_glob(ro->match, ro->nmatch, path)) {
+	if (any_glob(ro->match, ro->nmatch, path) || alone_matches(ro->alone, ro->nalone, words, nwords)) {
 		*end = nwords + 1;
 		*span = nwords;
 		return 1;

@@ -153,6 +153,8 @@ struct rule_role {		/* a [role NAME] section */
 	int nmatch;
 	char **words;			/* name words: lowercase letters and digits only */
 	int nwords;
+	char **alone;			/* the same, matched only as the whole name (a number aside) */
+	int nalone;
 	struct map_packing packing;	/* a packed role's channels ('channels = ...'); 0 = the default */
 	const char *file;
 	int line;
