@@ -108,7 +108,7 @@ static float *decoded(const struct image *img, int is_normal, double *rounding)
 
 		codes[i] = (unsigned char)lrintf(v * 255.0f);
 	}
-	*rounding = rounding_noise_rgb8(codes, n, 3, (const float (*)[256])code_tables);
+	*rounding = rounding_noise_rgb8(codes, n, 3, -1, (const float (*)[256])code_tables);
 	free(codes);
 	if (color_convert(cfg, "sRGB", "linear", p, n, 3, &err))
 		fprintf(stderr, "%s\n", err.msg);

@@ -45,6 +45,15 @@ check "rounding noise: a smooth enlarged face map is not measured, an info findi
 	test "$(json_get sky.json "[(d['severity'], d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness']")" = "[('info', 'effective resolution not measured: no detail above the 8-bit rounding noise')]"
 check "rounding noise: its effective_resolution is null" \
 	test "$(json_get sky.json "r['files'][0]['measurements']['effective_resolution']")" = None
+# the same with an alpha channel that cuts its left quarter out (a map with
+# alpha is decoded through floats; its floor comes from its opaque bytes):
+# before, no floor, and the cut read u 0.33, a soft-map error
+oiiotool --pattern fill:top=0.39,0.39,0.39:bottom=0.42,0.42,0.42 64x64 3 --resize:filter=triangle 256x256 \
+	--pattern constant:color=0 256x256 1 --fill:color=1 192x256+64+0 --chappend -d uint8 \
+	-o sky_cut_face_diffuse.png 2>/dev/null
+"$L" check --format json sky_cut_face_diffuse.png >sky_cut.json 2>err.txt
+check "rounding noise: with alpha too, the smooth face map is not measured (75% of its texels counted)" \
+	test "$(json_get sky_cut.json "(r['files'][0]['measurements']['coverage'], [(d['severity'], d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness'])")" = "(0.75, [('info', 'effective resolution not measured: no detail above the 8-bit rounding noise')])"
 
 # ---- pairing without a mesh: where each map holds content ----------------
 # a rules directory: the defaults plus a later file that turns the check on

@@ -83,12 +83,35 @@ static void rounding_through_tables(void)
 	double wr = 0.2126 * 0.2126, wg = 0.7152 * 0.7152, wb = 0.0722 * 0.0722;
 
 	linear_tables(t, 1.0);
-	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, (const float (*)[256])t), (wr + wg + wb) * q2, 1e-4 * q2);
+	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, -1, (const float (*)[256])t), (wr + wg + wb) * q2, 1e-4 * q2);
 	linear_tables(t, 2.0);
-	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, (const float (*)[256])t), (4.0 * wr + wg + wb) * q2,
+	CHECK_NEAR(rounding_noise_rgb8(rgb, 4, 3, -1, (const float (*)[256])t), (4.0 * wr + wg + wb) * q2,
 		   1e-4 * q2);
 	/* one channel: red's table alone, unweighted */
-	CHECK_NEAR(rounding_noise_rgb8(rgb, 12, 1, (const float (*)[256])t), 4.0 * q2, 1e-4 * q2);
+	CHECK_NEAR(rounding_noise_rgb8(rgb, 12, 1, -1, (const float (*)[256])t), 4.0 * q2, 1e-4 * q2);
+}
+
+/*
+ * Coverage: texels under half alpha (byte < 128) are left out, as check's
+ * mask leaves them out.  Through t[k] = (k / 255)^2 code k's central step
+ * is 2 k / 255^2 (exact for a parabola), its variance 4 k^2 / (12 *
+ * 255^4): grey + alpha texels of codes 10 (opaque), 200 (transparent) and
+ * 100 (alpha 128, kept) carry the mean of codes 10's and 100's.  None
+ * kept: 0.  Tolerance as above (float tables, 1e-4 relative).
+ */
+static void rounding_leaves_out_transparent(void)
+{
+	static const unsigned char ga[3 * 2] = { 10, 255, 200, 0, 100, 128 };
+	static const unsigned char clear[2 * 2] = { 10, 0, 200, 127 };
+	float t[3][256];
+	double s4 = 255.0 * 255.0 * 255.0 * 255.0, want = 0.5 * (4.0 * 100.0 + 4.0 * 10000.0) / (12.0 * s4);
+	int k;
+
+	for (k = 0; k < 256; k++)
+		t[0][k] = t[1][k] = t[2][k] = (float)((k / 255.0) * (k / 255.0));
+	CHECK_NEAR(rounding_noise_rgb8(ga, 3, 2, 1, (const float (*)[256])t), want, 1e-4 * want);
+	CHECK(rounding_noise_rgb8(ga, 3, 2, -1, (const float (*)[256])t) > 1.5 * want);	/* 200 counted */
+	CHECK(rounding_noise_rgb8(clear, 2, 2, 1, (const float (*)[256])t) == 0.0);
 }
 
 /*
@@ -119,7 +142,7 @@ static float *gradient_enlarged(double span, double texture, double *rounding)
 		lum[i] = (float)c / 255.0f;
 	}
 	linear_tables(t, 1.0);
-	*rounding = rounding_noise_rgb8(codes, (size_t)N * N, 3, (const float (*)[256])t);
+	*rounding = rounding_noise_rgb8(codes, (size_t)N * N, 3, -1, (const float (*)[256])t);
 	free(codes);
 	free(src);
 	return lum;
@@ -168,5 +191,5 @@ static void gradient_with_texture_measures(void)
 	free(lum);
 }
 
-TEST_MAIN("rounding_noise", T(white_noise_shares), T(rounding_through_tables),
+TEST_MAIN("rounding_noise", T(white_noise_shares), T(rounding_through_tables), T(rounding_leaves_out_transparent),
 	  T(gradient_under_rounding_is_not_measured), T(gradient_with_texture_measures))

@@ -312,11 +312,15 @@ static int alpha_channel(const struct map_state *s)
 }
 
 /*
- * The map to linear (colour) or as stored (data); with tables given, an
- * 8-bit map whose decode is a table per channel stays bytes and *tabled
- * says so (thumbnail_and_luminance_8bit() then decodes as it goes).
+ * The map to linear (colour) or as stored (data).  With tables given, an
+ * 8-bit map whose decode is a table per channel stays bytes when
+ * keep_bytes is set, and *tabled says so (thumbnail_and_luminance_8bit()
+ * then decodes as it goes); otherwise the tables give a colour map's
+ * rounding floor (rounding_noise.h), from its bytes before they become
+ * floats: a map with alpha, such as sergei's face.tga, goes this way.
  */
-static int decode(struct map_state *s, float (*tables)[256], int *tabled, struct error *err)
+static int decode(struct map_state *s, float (*tables)[256], int keep_bytes, int *tabled,
+		  struct error *err)
 {
 	struct texture_request req;
 	char origin[200];
@@ -325,6 +329,13 @@ static int decode(struct map_state *s, float (*tables)[256], int *tabled, struct
 	texture_request_of(s, &req, origin, sizeof(origin));
 	if (tables)
 		rc = texture_decode_tables(s->in->color, &req, &s->tex, tables, err);
+	if (rc > 0 && !keep_bytes) {
+		if (s->tex.is_color)
+			s->rounding = rounding_noise_rgb8(s->tex.raw.data, (size_t)s->w * (size_t)s->h,
+							  s->tex.raw.channels, alpha_channel(s),
+							  (const float (*)[256])tables);
+		rc = 0;
+	}
 	if (rc < 0 || (rc == 0 && texture_decode(s->in->color, &req, &s->tex, err)))
 		return -1;
 	if (tabled)
@@ -655,7 +666,7 @@ static int thumbnail_and_luminance_8bit(struct map_state *s, const float tables[
 	}
 	/* a pass over the bytes only the sharpness check reads (check_sharpness.c) */
 	if (s->tex.is_color && check_enabled(s->in->rules, "sharpness"))
-		s->rounding = rounding_noise_rgb8(s->tex.raw.data, (size_t)s->w * (size_t)s->h, c, tables);
+		s->rounding = rounding_noise_rgb8(s->tex.raw.data, (size_t)s->w * (size_t)s->h, c, -1, tables);
 	image_u8_release(&s->tex.raw);
 	return finish_thumbnail(s, count, err);
 }
@@ -783,7 +794,7 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 {
 	struct map_state s;
 	float tables[4][256];
-	int i, rc = -1, bytes_only, tabled = 0;
+	int i, rc = -1, bytes_only, floor_only, tabled = 0;
 
 	memset(&s, 0, sizeof(s));
 	s.in = in;
@@ -824,10 +835,16 @@ int check_map(const struct check_input *in, struct check_file *out, struct error
 		rc = report_unchecked(in, out, err);
 		goto cleanup;
 	}
-	/* no alpha, no normals, no cast: the bytes suffice (thumbnail_and_luminance_8bit) */
+	/*
+	 * No alpha, no normals, no cast: the bytes suffice
+	 * (thumbnail_and_luminance_8bit).  Else an 8-bit map the sharpness
+	 * check reads takes its rounding floor from the bytes (decode).
+	 */
 	bytes_only = s.tex.raw.data && alpha_channel(&s) < 0 && in->role != MAP_NORMAL && !in->rig;
-	if (decode(&s, bytes_only ? tables : NULL, &tabled, err) || build_coverage(&s, err) ||
-	    build_mask(&s, err) || build_albedo_mask(&s, err))
+	floor_only = !bytes_only && s.tex.raw.data && in->role != MAP_NORMAL &&
+		     check_enabled(in->rules, "sharpness");
+	if (decode(&s, bytes_only || floor_only ? tables : NULL, bytes_only, &tabled, err) ||
+	    build_coverage(&s, err) || build_mask(&s, err) || build_albedo_mask(&s, err))
 		goto cleanup;
 	if (bytes_only && tabled) {
 		if (thumbnail_and_luminance_8bit(&s, (const float (*)[256])tables, err))

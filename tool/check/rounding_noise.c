@@ -14,21 +14,24 @@ static double code_variance(const float *t, int k)
 	return q * q / 12.0;
 }
 
-double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, const float tables[][256])
+double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, int alpha,
+			   const float tables[][256])
 {
 	static const double w2[3] = { 0.2126 * 0.2126, 0.7152 * 0.7152, 0.0722 * 0.0722 };
 	double v[3][256], sum = 0.0;
-	size_t i;
+	size_t i, counted = 0;
 	int ch, k;
 
-	if (n == 0)
-		return 0.0;
 	for (ch = 0; ch < (c >= 3 ? 3 : 1); ch++)
 		for (k = 0; k < 256; k++)
 			v[ch][k] = (c >= 3 ? w2[ch] : 1.0) * code_variance(tables[ch], k);
-	for (i = 0; i < n; i++, p += c)
+	for (i = 0; i < n; i++, p += c) {
+		if (alpha >= 0 && p[alpha] < 128)
+			continue;
 		sum += c >= 3 ? v[0][p[0]] + v[1][p[1]] + v[2][p[2]] : v[0][p[0]];
-	return sum / (double)n;
+		counted++;
+	}
+	return counted ? sum / (double)counted : 0.0;
 }
 
 /*

@@ -22,9 +22,12 @@
  * The mean over n texels of 8-bit colour (c channels a texel, the first
  * three RGB, each decoded by its table) of the variance rounding adds to
  * their linear luminance; under three channels the first is the luminance
- * (as check reads a grey map).
+ * (as check reads a grey map).  alpha: the channel of coverage, or -1;
+ * texels under half coverage (a byte under 128, as check's mask leaves
+ * them out) are not counted, and with none left the result is 0.
  */
-double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, const float tables[][256]);
+double rounding_noise_rgb8(const unsigned char *p, size_t n, int c, int alpha,
+			   const float tables[][256]);
 
 /*
  * The share of a white noise's variance that band_energy's octave b holds:
