@@ -169,19 +169,15 @@ int check_baked_ao(struct map_state *s, struct error *err)
 		return -1;
 	if (!s->ao) {
 		snprintf(m->baked_ao_why, sizeof(m->baked_ao_why), "%.250s", s->ao_error);
-		if (!check_file_add_finding(s->out, "baked_ao", SEV_INFO, NAN, max_k, "not measured: %s",
-					    s->ao_error))
-			return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
-		return 0;
+		return check_file_add_not_measured(s->out, s->in->display, "baked_ao", max_k, err,
+						   "not measured: %s", s->ao_error);
 	}
 	if (measure_baked_ao(s->lum, s->ao, s->w, s->h, s->albedo_mask, &r, &why)) {
 		if (why.code == ERR_NOMEM)
 			return error_set(err, why.code, "'%s': %s", s->in->display, why.msg);
 		snprintf(m->baked_ao_why, sizeof(m->baked_ao_why), "against the %s: %.190s", s->ao_source, why.msg);
-		if (!check_file_add_finding(s->out, "baked_ao", SEV_INFO, NAN, max_k,
-					    "not measured against the %s: %s", s->ao_source, why.msg))
-			return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
-		return 0;
+		return check_file_add_not_measured(s->out, s->in->display, "baked_ao", max_k, err,
+						   "not measured against the %s: %s", s->ao_source, why.msg);
 	}
 	m->has_baked_ao = 1;
 	m->baked_ao_k = r.k;

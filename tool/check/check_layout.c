@@ -107,9 +107,8 @@ static size_t selected_triangles(const struct check_input *in)
 
 static int not_measured(struct map_state *s, const char *why, struct error *err)
 {
-	if (!check_file_add_finding(s->out, "layout", SEV_INFO, NAN, NAN, "not measured: %s", why))
-		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
-	return 0;
+	return check_file_add_not_measured(s->out, s->in->display, "layout", NAN, err, "not measured: %s",
+					   why);
 }
 
 /*

@@ -10,8 +10,10 @@
  * its finest octave).  When the map is below the limit, the heat map marks
  * the tiles that are (an upscaled base under a crisp decal shows where the
  * base is).  A map the measure cannot read (too small, flat) is "not
- * measured", never guessed; so is one whose detail along an axis lies
- * under its 8-bit rounding noise ("effective resolution not measured").
+ * measured", never guessed; so is an axis whose detail lies under the
+ * map's 8-bit rounding noise ("effective resolution not measured along
+ * v"), while the other axis is still judged (both: "effective resolution
+ * not measured").
  */
 #include <math.h>
 #include <stdio.h>
@@ -27,18 +29,17 @@
 
 static int not_measured(struct map_state *s, const struct error *why, struct error *err)
 {
-	if (!check_file_add_finding(s->out, "sharpness", SEV_INFO, NAN, NAN, "not measured: %s", why->msg))
-		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
-	return 0;
+	return check_file_add_not_measured(s->out, s->in->display, "sharpness", NAN, err, "not measured: %s",
+					   why->msg);
 }
 
-/* "effective resolution not measured: ...": the measure read the map but found nothing to judge. */
-static int not_measured_resolution(struct map_state *s, const struct error *why, struct error *err)
+/* "0.52", or "not measured" for an axis under the rounding noise. */
+static void axis_text(const struct check_measurements *m, int axis, char *out, size_t size)
 {
-	if (!check_file_add_finding(s->out, "sharpness", SEV_INFO, NAN, NAN,
-				    "effective resolution not measured: %s", why->msg))
-		return error_set(err, ERR_NOMEM, "'%s': out of memory", s->in->display);
-	return 0;
+	if (m->effective_resolution_axis[axis])
+		snprintf(out, size, "%.2f", m->effective_resolution_uv[axis]);
+	else
+		snprintf(out, size, "not measured");
 }
 
 /* Marks the counted texels of every tile below the limit; their bounding box into b. */
@@ -88,7 +89,7 @@ int check_sharpness(struct map_state *s, struct error *err)
 	struct sharpness_result r;
 	struct sharpness_tiles tiles;
 	struct error why = ERROR_INIT;
-	int is_normal = s->in->role == MAP_NORMAL, rc = -1;
+	int is_normal = s->in->role == MAP_NORMAL, rc = -1, a;
 
 	if (!check_enabled(s->in->rules, "sharpness"))
 		return 0;
@@ -104,30 +105,47 @@ int check_sharpness(struct map_state *s, struct error *err)
 		return 0;
 	}
 	/*
-	 * An axis under the rounding noise (measure_sharpness_rounded) leaves
-	 * the map unjudged: neither a pass nor a soft-map failure.
+	 * An axis under the rounding noise (measure_sharpness_rounded: its
+	 * reading NAN, effective_resolution the other's) is not measured and
+	 * says so; the other axis is still judged, so a map soft along u and
+	 * flat along v does not pass unjudged.  Neither axis: the map is
+	 * neither a pass nor a soft-map failure.
 	 */
-	if (r.axis[0].no_detail || r.axis[1].no_detail) {
-		error_set(&why, ERR_FORMAT, "no detail above the 8-bit rounding noise%s",
-			  !r.axis[0].no_detail ? " along v" : !r.axis[1].no_detail ? " along u" : "");
+	if (r.axis[0].no_detail && r.axis[1].no_detail) {
 		sharpness_tiles_release(&tiles);
-		return not_measured_resolution(s, &why, err);
+		return check_file_add_not_measured(s->out, s->in->display, "sharpness", min_res, err,
+						   "effective resolution not measured: no detail above the 8-bit rounding noise");
 	}
+	if ((r.axis[0].no_detail || r.axis[1].no_detail) &&
+	    check_file_add_not_measured(s->out, s->in->display, "sharpness", min_res, err,
+					"effective resolution not measured along %s: no detail above the 8-bit rounding noise; judged along %s alone",
+					r.axis[0].no_detail ? "u" : "v", r.axis[0].no_detail ? "v" : "u"))
+		goto cleanup;
 	m->has_effective_resolution = 1;
 	m->effective_resolution = r.effective_resolution;
-	m->effective_resolution_uv[0] = r.effective_resolution_uv[0];
-	m->effective_resolution_uv[1] = r.effective_resolution_uv[1];
+	for (a = 0; a < 2; a++) {
+		m->effective_resolution_axis[a] = !r.axis[a].no_detail;
+		m->effective_resolution_uv[a] = r.effective_resolution_uv[a];
+	}
 	if (!isnan(min_res) && r.effective_resolution < min_res) {
 		struct finding *f;
 		struct bbox box;
-		char note[96];
+		char note[96], u[24], v[24], like[48];
 
 		enlarged_note(s, &r, note, sizeof(note));
+		axis_text(m, 0, u, sizeof(u));
+		axis_text(m, 1, v, sizeof(v));
+		if (r.axis[1].no_detail)
+			snprintf(like, sizeof(like), "%.0f-texel-wide", s->w * r.effective_resolution_uv[0]);
+		else if (r.axis[0].no_detail)
+			snprintf(like, sizeof(like), "%.0f-texel-tall", s->h * r.effective_resolution_uv[1]);
+		else
+			snprintf(like, sizeof(like), "%.0fx%.0f", s->w * r.effective_resolution_uv[0],
+				 s->h * r.effective_resolution_uv[1]);
 		f = check_report(s, "sharpness", P_SHARPNESS_MIN_RESOLUTION, r.effective_resolution, min_res,
-				 err, "effective resolution %.2f of nominal (u %.2f, v %.2f): the %s carries the detail of a %.0fx%.0f map in a %dx%d file%s (limit %.2f); paint crunchy detail and let the lighting soften it",
-				 r.effective_resolution, r.effective_resolution_uv[0], r.effective_resolution_uv[1],
-				 is_normal ? "normal map" : "map", s->w * r.effective_resolution_uv[0],
-				 s->h * r.effective_resolution_uv[1], s->w, s->h, note, min_res);
+				 err, "effective resolution %.2f of nominal (u %s, v %s): the %s carries the detail of a %s map in a %dx%d file%s (limit %.2f); paint crunchy detail and let the lighting soften it",
+				 r.effective_resolution, u, v, is_normal ? "normal map" : "map", like, s->w, s->h,
+				 note, min_res);
 		if (!f && err->code)
 			goto cleanup;
 		if (f) {

@@ -5,6 +5,7 @@
  * them, so a report reads the same for any thread count as long as each
  * file's checks run in one thread (cmd_check fills one entry per file).
  */
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +57,21 @@ struct finding *check_file_add_finding(struct check_file *f, const char *check,
 	vsnprintf(fi->message, sizeof(fi->message), fmt, ap);
 	va_end(ap);
 	return fi;
+}
+
+int check_file_add_not_measured(struct check_file *f, const char *display, const char *check,
+				double threshold, struct error *err, const char *fmt, ...)
+{
+	struct finding *fi = check_file_add_finding(f, check, SEV_INFO, NAN, threshold, "%s", "");
+	va_list ap;
+
+	if (!fi)
+		return error_set(err, ERR_NOMEM, "'%s': out of memory", display);
+	fi->not_measured = 1;
+	va_start(ap, fmt);
+	vsnprintf(fi->message, sizeof(fi->message), fmt, ap);
+	va_end(ap);
+	return 0;
 }
 
 struct check_file *check_run_add_file(struct check_run *run, const char *path)

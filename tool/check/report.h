@@ -4,12 +4,17 @@
  * The check stage fills a struct check_run; the report writers in tool/cli
  * (text, json, junit, html) only read it.  A file the tool could not check
  * (unreadable, malformed, refused by a limit) carries tool_error and is
- * still listed, so the other files are checked and reported.
+ * still listed, so the other files are checked and reported.  A check that
+ * ran but could not measure the map says so with a "not measured" finding
+ * (check_file_add_not_measured), marked by its 'not_measured' field and
+ * counted in check_run.not_measured, so no report can show an unjudged
+ * map as a pass without saying so.
  */
 #ifndef LT_CHECK_REPORT_H
 #define LT_CHECK_REPORT_H
 
 #include <stddef.h>
+#include "core/error.h"
 #include "core/image.h"
 
 enum severity {
@@ -45,6 +50,7 @@ struct finding {
 	int nregions;
 	double regions_share;	/* of all marked texels, those inside regions[] */
 	char rule[160];		/* where the threshold came from: "rule diffuse, default.rules:18"; "" = builtin */
+	int not_measured;	/* 1: the check ran but could not judge the map (SEV_INFO; message says why) */
 };
 
 #define HISTOGRAM_BINS 64
@@ -66,6 +72,7 @@ struct check_measurements {
 	int has_effective_resolution;
 	double effective_resolution;	/* fraction of nominal resolution carrying detail, 0..1: min of the two below */
 	double effective_resolution_uv[2];	/* the same along u and along v */
+	int effective_resolution_axis[2];	/* 1: that axis was measured (at least one when has_effective_resolution) */
 	int has_normal_detail;
 	double normal_detail_strength;	/* RMS slope of the normal map's high band */
 	int has_normal_map;		/* a normal map's decode statistics */
@@ -141,12 +148,23 @@ struct check_run {
 	char cast_note[320];		/* why the cast was not compared (too few assets), or "" */
 	int errors, warnings, tool_errors;
 	int not_checked;		/* files with the "unchecked" finding */
+	int not_measured;		/* "not measured" findings of the files checked */
 };
 
 /* Appends a finding to f (grows the array); returns it, or NULL when out of memory. */
 struct finding *check_file_add_finding(struct check_file *f, const char *check,
 				       enum severity sev, double value, double threshold,
 				       const char *fmt, ...) __attribute__((format(printf, 6, 7)));
+/*
+ * Appends an info finding of 'check' with not_measured set; the message is
+ * "not measured: ..." or says what was not measured ("effective resolution
+ * not measured: ..."), so it reads alone.  'threshold' is the rule's limit
+ * the map could not be compared with (NAN: none).  Returns 0, or -1 with
+ * err naming 'display' (the user's file) when out of memory.
+ */
+int check_file_add_not_measured(struct check_file *f, const char *display, const char *check,
+				double threshold, struct error *err, const char *fmt, ...)
+	__attribute__((format(printf, 6, 7)));
 /* Appends a zeroed file entry; NULL when out of memory. */
 struct check_file *check_run_add_file(struct check_run *run, const char *path);
 void check_run_release(struct check_run *run);

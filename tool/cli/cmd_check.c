@@ -834,7 +834,7 @@ static void count_findings(struct check_run *run)
 {
 	int i, k;
 
-	run->errors = run->warnings = run->tool_errors = run->not_checked = 0;
+	run->errors = run->warnings = run->tool_errors = run->not_checked = run->not_measured = 0;
 	for (i = 0; i < run->nfiles; i++) {
 		const struct check_file *f = &run->files[i];
 
@@ -843,6 +843,8 @@ static void count_findings(struct check_run *run)
 		for (k = 0; k < f->nfindings; k++) {
 			run->errors += f->findings[k].severity == SEV_ERROR;
 			run->warnings += f->findings[k].severity == SEV_WARNING;
+			/* a file that failed keeps no judgement to count (its findings are partial) */
+			run->not_measured += f->findings[k].not_measured && !f->tool_error;
 		}
 	}
 }

@@ -455,6 +455,7 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 {
 	const struct check_measurements *m = &cf->m;
 	char a[32], b[32], c[32], d[32], e[32];
+	int k;
 
 	fputs("<table class=\"numbers\">\n", f);
 	if (cf->width > 0) {
@@ -537,13 +538,19 @@ static void put_numbers(FILE *f, const struct check_file *cf)
 	if (m->has_effective_resolution) {
 		put_row_start(f, "effective resolution");
 		fprintf(f, "<b>%.0f%%</b> of nominal", 100.0 * m->effective_resolution);
-		if (cf->width > 0)
+		if (cf->width > 0 && m->effective_resolution_axis[0] && m->effective_resolution_axis[1])
 			fprintf(f, " (detail of a %.0f &#215; %.0f map)",
 				m->effective_resolution_uv[0] * cf->width,
 				m->effective_resolution_uv[1] * cf->height);
-		fprintf(f, "<div class=\"sub\">along u %.0f%%, along v %.0f%%</div>",
-			100.0 * m->effective_resolution_uv[0], 100.0 * m->effective_resolution_uv[1]);
-		fputs("</td></tr>\n", f);
+		fputs("<div class=\"sub\">", f);
+		for (k = 0; k < 2; k++) {
+			fprintf(f, "%salong %c ", k ? ", " : "", k ? 'v' : 'u');
+			if (m->effective_resolution_axis[k])
+				fprintf(f, "%.0f%%", 100.0 * m->effective_resolution_uv[k]);
+			else
+				fputs("<span class=\"na\">not measured</span>", f);
+		}
+		fputs("</div></td></tr>\n", f);
 	}
 	if (m->has_normal_map) {
 		put_row_start(f, "normal decode");
@@ -770,6 +777,9 @@ static void put_header(FILE *f, const struct check_run *run)
 	} else if (run->warnings > 0) {
 		cls = "warning";
 		verdict = "passes, with warnings";
+	} else if (run->not_measured > 0) {
+		cls = "ok";	/* not measured is not a finding against the map, but the page must not say all is well */
+		verdict = "all files pass what could be measured";
 	} else {
 		cls = "ok";
 		verdict = "all files pass";
@@ -781,6 +791,8 @@ static void put_header(FILE *f, const struct check_run *run)
 		run->warnings, run->warnings == 1 ? "" : "s");
 	if (run->not_checked > 0)
 		fprintf(f, ", %d not checked", run->not_checked);
+	if (run->not_measured > 0)
+		fprintf(f, ", %d not measured", run->not_measured);
 	if (run->tool_errors > 0)
 		fprintf(f, ", %d could not be checked", run->tool_errors);
 	fputs("</p>\n<dl><dt>rules</dt><dd>", f);

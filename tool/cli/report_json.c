@@ -25,15 +25,25 @@ static int add_string_or_null(cJSON *o, const char *key, const char *s)
 	return (s && *s ? cJSON_AddStringToObject(o, key, s) : cJSON_AddNullToObject(o, key)) != NULL;
 }
 
-/* [u, v], or null when not measured. */
-static int add_pair(cJSON *o, const char *key, int has, const double v[2])
+/* [u, v], null when not measured, each element null when that axis was not ('axis' NULL: both were). */
+static int add_pair(cJSON *o, const char *key, int has, const double v[2], const int axis[2])
 {
 	cJSON *a;
+	int k;
 
 	if (!has)
 		return cJSON_AddNullToObject(o, key) != NULL;
-	a = cJSON_CreateDoubleArray(v, 2);
-	return a && cJSON_AddItemToObject(o, key, a);
+	if (!(a = cJSON_AddArrayToObject(o, key)))
+		return 0;
+	for (k = 0; k < 2; k++) {
+		cJSON *e = !axis || axis[k] ? cJSON_CreateNumber(v[k]) : cJSON_CreateNull();
+
+		if (!e || !cJSON_AddItemToArray(a, e)) {
+			cJSON_Delete(e);
+			return 0;
+		}
+	}
+	return 1;
 }
 
 /*
@@ -100,7 +110,7 @@ static int add_measurements(cJSON *file, const struct check_measurements *m)
 	     add_measured(o, "effective_resolution", m->has_effective_resolution,
 			  m->effective_resolution) &&
 	     add_pair(o, "effective_resolution_uv", m->has_effective_resolution,
-		      m->effective_resolution_uv) &&
+		      m->effective_resolution_uv, m->effective_resolution_axis) &&
 	     add_measured(o, "normal_detail_strength", m->has_normal_detail,
 			  m->normal_detail_strength) &&
 	     add_measured(o, "normal_mean_length", m->has_normal_map, m->normal_mean_length) &&
@@ -155,7 +165,8 @@ static int add_finding(cJSON *list, const struct finding *fd)
 	    !cJSON_AddStringToObject(o, "severity", severity_name(fd->severity)) ||
 	    !add_number(o, "value", fd->value) || !add_number(o, "threshold", fd->threshold) ||
 	    !cJSON_AddStringToObject(o, "message", fd->message) ||
-	    !add_string_or_null(o, "rule", fd->rule))
+	    !add_string_or_null(o, "rule", fd->rule) ||
+	    !cJSON_AddBoolToObject(o, "not_measured", fd->not_measured))
 		return 0;
 	if (!fd->has_region)
 		return cJSON_AddNullToObject(o, "region") != NULL && cJSON_AddArrayToObject(o, "regions") != NULL;
@@ -252,6 +263,7 @@ int report_json_write(FILE *f, const struct check_run *run, struct error *err)
 	     add_number(summary, "warnings", run->warnings) &&
 	     add_number(summary, "tool_errors", run->tool_errors) &&
 	     add_number(summary, "not_checked", run->not_checked) &&
+	     add_number(summary, "not_measured", run->not_measured) &&
 	     (files = cJSON_AddArrayToObject(root, "files"));
 	for (i = 0; ok && i < run->nrule_layers; i++) {
 		cJSON *l = cJSON_CreateString(run->rule_layers[i]);

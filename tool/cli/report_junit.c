@@ -2,7 +2,11 @@
  * report_junit.c - --format junit for CI systems: one testsuite for the
  * run, one testcase per file (classname lightable.check.ROLE), one
  * <failure> per error finding, an <error> for a file the tool could not
- * check, warnings in the testcase's <system-out>.
+ * check, warnings and "not measured" findings in the testcase's
+ * <system-out>.  A file nothing checked is <skipped>; a file checked with
+ * one check not measured is not (its other checks ran and count), so that
+ * check's line goes to <system-out> and the suite's "not_measured"
+ * property counts them: CI shows the file as run, and the count is there.
  */
 #include <errno.h>
 #include <string.h>
@@ -36,7 +40,7 @@ static int count_errors(const struct check_file *cf)
 
 static void put_testcase(FILE *f, const struct check_file *cf)
 {
-	int k, warnings = 0;
+	int k, shown = 0;
 
 	fputs("    <testcase classname=\"lightable.check.", f);
 	markup_put_escaped(f, cf->role[0] ? cf->role : "file");
@@ -60,7 +64,7 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 	for (k = 0; k < cf->nfindings; k++) {
 		const struct finding *fd = &cf->findings[k];
 
-		warnings += fd->severity == SEV_WARNING;
+		shown += fd->severity == SEV_WARNING || fd->not_measured;
 		if (fd->severity != SEV_ERROR)
 			continue;
 		fputs("      <failure type=\"", f);
@@ -71,12 +75,12 @@ static void put_testcase(FILE *f, const struct check_file *cf)
 		put_finding_line(f, cf, fd);
 		fputs("</failure>\n", f);
 	}
-	if (warnings) {
+	if (shown) {
 		fputs("      <system-out>", f);
 		for (k = 0; k < cf->nfindings; k++) {
 			const struct finding *fd = &cf->findings[k];
 
-			if (fd->severity != SEV_WARNING)
+			if (fd->severity != SEV_WARNING && !fd->not_measured)
 				continue;
 			put_finding_line(f, cf, fd);
 			fputc('\n', f);
@@ -103,7 +107,8 @@ int report_junit_write(FILE *f, const struct check_run *run, struct error *err)
 	markup_put_escaped(f, run->rules_source);
 	fputs("\"/>\n      <property name=\"color_config\" value=\"", f);
 	markup_put_escaped(f, run->color_config);
-	fputs("\"/>\n    </properties>\n", f);
+	fprintf(f, "\"/>\n      <property name=\"not_measured\" value=\"%d\"/>\n    </properties>\n",
+		run->not_measured);
 	for (i = 0; i < run->nfiles; i++)
 		put_testcase(f, &run->files[i]);
 	fputs("  </testsuite>\n</testsuites>\n", f);

@@ -1,6 +1,8 @@
 /*
  * report_text.c - the default report: one line per finding, in the order
- * the files were named, then one summary line.  Tool errors (files that
+ * the files were named, then one summary line.  At the default verbosity
+ * the lines are the warnings, the errors and every "not measured" finding
+ * (an unjudged map must not read as a pass); -v adds the other infos.  Tool errors (files that
  * could not be checked) are printed on stderr by cmd_check, not here.
  */
 #include <errno.h>
@@ -14,6 +16,15 @@ static void put_finding(FILE *f, const struct check_file *cf, const struct findi
 	if (fd->rule[0])
 		fprintf(f, " [%s]", fd->rule);
 	fputc('\n', f);
+}
+
+/* An axis's effective resolution, or "not measured" (under the rounding noise). */
+static void put_axis(FILE *f, const struct check_measurements *m, int axis)
+{
+	if (m->effective_resolution_axis[axis])
+		fprintf(f, "%.2f", m->effective_resolution_uv[axis]);
+	else
+		fputs("not measured", f);
 }
 
 static void put_measurements(FILE *f, const struct check_file *cf)
@@ -42,8 +53,13 @@ static void put_measurements(FILE *f, const struct check_file *cf)
 	if (m->has_baked_ao)
 		fprintf(f, "; baked AO k %.2f [%.2f, %.2f] r %.2f (%s)", m->baked_ao_k, m->baked_ao_k_low,
 			m->baked_ao_k_high, m->baked_ao_r, m->baked_ao_source);
-	if (m->has_effective_resolution)
-		fprintf(f, "; effective resolution %.2f", m->effective_resolution);
+	if (m->has_effective_resolution) {
+		fprintf(f, "; effective resolution %.2f (u ", m->effective_resolution);
+		put_axis(f, m, 0);
+		fputs(", v ", f);
+		put_axis(f, m, 1);
+		fputc(')', f);
+	}
 	if (m->has_normal_map)
 		fprintf(f, "; normals mean length %.3f, %.2f%% off, %.2f%% negative blue",
 			m->normal_mean_length, 100.0 * m->normal_off_length_fraction,
@@ -78,7 +94,8 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 		if (verbosity >= 2 && !cf->tool_error && cf->width > 0)
 			put_measurements(f, cf);
 		for (k = 0; k < cf->nfindings; k++)
-			if (cf->findings[k].severity >= least)
+			if (cf->findings[k].severity >= least ||
+			    (verbosity >= 1 && cf->findings[k].not_measured))
 				put_finding(f, cf, &cf->findings[k]);
 	}
 	if (verbosity >= 2)
@@ -101,6 +118,8 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 			run->warnings, run->warnings == 1 ? "" : "s");
 		if (run->not_checked)
 			fprintf(f, ", %d not checked", run->not_checked);
+		if (run->not_measured)
+			fprintf(f, ", %d not measured", run->not_measured);
 		if (run->tool_errors)
 			fprintf(f, ", %d could not be checked", run->tool_errors);
 		if (!run->nrule_layers)
