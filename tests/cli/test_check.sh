@@ -45,6 +45,65 @@ check "rounding noise: a smooth enlarged face map is not measured, an info findi
 	test "$(json_get sky.json "[(d['severity'], d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness']")" = "[('info', 'effective resolution not measured: no detail above the 8-bit rounding noise')]"
 check "rounding noise: its effective_resolution is null" \
 	test "$(json_get sky.json "r['files'][0]['measurements']['effective_resolution']")" = None
+check "rounding noise: the finding is marked not_measured and counted in the summary" \
+	test "$(json_get sky.json "([d['not_measured'] for d in r['files'][0]['findings'] if d['check'] == 'sharpness'], r['summary']['not_measured'])")" = "([True], 2)"
+# with an AO map of spread the baked AO is measured: sharpness is the one
+# check not measured, and the default report says so (line and count)
+oiiotool --pattern fill:left=0.3:right=1 256x256 1 -d uint8 -o sky_ao.png 2>/dev/null
+"$L" check --ao sky_ao.png sky_face_diffuse.png >sky.txt 2>err.txt
+rc=$?
+check "not measured: exit 0 (not an error)" [ "$rc" = 0 ]
+check "not measured: the default summary line counts it" \
+	grep -q '^lightable check: 1 file, 0 errors, 0 warnings, 1 not measured (rules' sky.txt
+check "not measured: the default report prints its line" \
+	grep -qx 'sky_face_diffuse.png: info: sharpness: effective resolution not measured: no detail above the 8-bit rounding noise' sky.txt
+"$L" check --format json --ao sky_ao.png sky_face_diffuse.png >sky_ao.json 2>err.txt
+check "not measured: json summary.not_measured is 1" \
+	test "$(json_get sky_ao.json "r['summary']['not_measured']")" = 1
+"$L" check --format junit --ao sky_ao.png sky_face_diffuse.png >sky.xml 2>err.txt
+check "not measured: junit has the not_measured property, the line in system-out, no skipped" \
+	test "$(python3 -c "
+import sys, xml.dom.minidom as m
+d = m.parse(sys.argv[1])
+p = [e.getAttribute('value') for e in d.getElementsByTagName('property') if e.getAttribute('name') == 'not_measured']
+o = ''.join(n.data for e in d.getElementsByTagName('system-out') for n in e.childNodes)
+print(p, 'sharpness: effective resolution not measured' in o, len(d.getElementsByTagName('skipped')))" sky.xml)" = "['1'] True 0"
+"$L" check --html sky.html --ao sky_ao.png sky_face_diffuse.png >/dev/null 2>err.txt
+check "not measured: the html verdict names the count" \
+	grep -q 'all files pass what could be measured: 1 file, 0 errors, 0 warnings, 1 not measured' sky.html
+# a diffuse map whose checks all measure: no count
+oiiotool --pattern noise:type=uniform:min=0.3:max=0.6:seed=3 128x128 3 -d uint8 -o plain_col.png 2>/dev/null
+oiiotool --pattern fill:top=0.3:bottom=1 128x128 1 -d uint8 -o plain_ao.png 2>/dev/null
+"$L" check --ao plain_ao.png plain_col.png >plain.txt 2>err.txt
+check "not measured: a map with everything measured prints no such count" \
+	grep -qx "lightable check: 1 file, 0 errors, 0 warnings (rules .*)" plain.txt
+
+# ---- one axis under the rounding noise does not hide the other ----------
+# a face map soft along u (a random profile blurred by a Gaussian of sigma
+# 2 texels, which reads about 0.4 to 0.6 / sigma = 0.2 to 0.3, under the
+# face limit 0.65) and constant along v (every row alike: nothing above
+# the rounding noise along v); before, the whole map was not measured
+python3 - <<'EOF'
+import math, random
+w = h = 256
+rng = random.Random(1)
+crisp = [rng.random() for _ in range(w)]
+k = [math.exp(-t * t / 8.0) for t in range(-8, 9)]
+soft = [sum(k[i] * crisp[(x + i - 8) % w] for i in range(17)) / sum(k) for x in range(w)]
+row = bytes(int(round(255 * (0.25 + 0.5 * v))) for v in soft for _ in range(3))
+open('softu.ppm', 'wb').write(b'P6\n%d %d\n255\n' % (w, h) + row * h)
+EOF
+oiiotool softu.ppm -o softu_face_diffuse.png 2>/dev/null
+"$L" check --format json softu_face_diffuse.png >softu.json 2>err.txt
+check "one axis: a map soft along u, flat along v is flagged sharpness, saying v not measured" \
+	test "$(json_get softu.json "[(d['severity'], 'u 0.' in d['message'] and ', v not measured)' in d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness' and not d['not_measured']]")" = "[('error', True)]"
+check "one axis: effective_resolution_uv is [u, null], u in 0.2..0.35, effective_resolution is u's" \
+	test "$(json_get softu.json "(lambda m: (0.2 < m['effective_resolution_uv'][0] < 0.35, m['effective_resolution_uv'][1], m['effective_resolution'] == m['effective_resolution_uv'][0]))(r['files'][0]['measurements'])")" = "(True, None, True)"
+check "one axis: a not-measured finding names the axis" \
+	test "$(json_get softu.json "[d['message'].split(':')[0] for d in r['files'][0]['findings'] if d['check'] == 'sharpness' and d['not_measured']]")" = "['effective resolution not measured along v']"
+"$L" check -vv softu_face_diffuse.png >softu.txt 2>err.txt
+check "one axis: the -vv measured line says 'u 0.xx, v not measured'" \
+	grep -q '^softu_face_diffuse.png: info: measured: .*; effective resolution 0\.[0-9]* (u 0\.[0-9]*, v not measured)' softu.txt
 
 # ---- pairing without a mesh: where each map holds content ----------------
 # a rules directory: the defaults plus a later file that turns the check on
