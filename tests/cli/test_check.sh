@@ -201,7 +201,7 @@ print(len(d.getElementsByTagName('testcase')), len(d.getElementsByTagName('failu
 head -c 20000 "$COL" >trunc_col.jpg
 expect_error "truncated image" "trunc_col.jpg" "" -- check trunc_col.jpg "$COL"
 one_line "truncated image"
-check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' stdout.txt
 
 cat >badspace.asset <<EOF
 [asset]
@@ -245,7 +245,7 @@ EOF
 expect_error "a material the mesh lacks" "badmat.asset:3: material 'Skin' is not in mesh" "" -- check badmat.asset
 one_line "a material the mesh lacks"
 check "a material the mesh lacks: its map is still checked (without the mesh)" \
-	grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+	grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' stdout.txt
 
 # ---- normal maps ----------------------------------------------------------
 # blue 0 decodes to z = -1: every texel points into the surface; blue 0.5
@@ -285,7 +285,7 @@ check "--staged: accepted once the fix is staged" [ $? = 0 ]
 (cd repo/chars && "$L" check --staged) >staged.txt 2>stderr.txt
 rc=$?
 check "--staged asset: the committed map is checked, the missing one named as the asset names it" \
-	sh -c "[ $rc = 3 ] && grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' staged.txt && grep -q \"head.asset:4: cannot open normal map 'no_nrm.png'\" stderr.txt"
+	sh -c "[ $rc = 3 ] && grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' staged.txt && grep -q \"head.asset:4: cannot open normal map 'no_nrm.png'\" stderr.txt"
 
 # ---- an asset: face maps, baked AO, blur (256 px copies keep it quick) ----
 oiiotool "$COL" --resize 256x256 -o col256.png 2>/dev/null

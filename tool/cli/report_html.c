@@ -634,7 +634,10 @@ static void put_findings(FILE *f, const struct check_file *cf)
 static void put_status_badge(FILE *f, const struct check_file *cf)
 {
 	enum severity worst = worst_severity(cf);
+	int k, not_measured = 0;
 
+	for (k = 0; k < cf->nfindings; k++)
+		not_measured += cf->findings[k].not_measured;
 	if (cf->tool_error)
 		fputs("<span class=\"pill tool\">could not be checked</span>", f);
 	else if (worst == SEV_ERROR)
@@ -643,6 +646,8 @@ static void put_status_badge(FILE *f, const struct check_file *cf)
 		fputs("<span class=\"pill skip\">not checked</span>", f);
 	else if (worst == SEV_WARNING)
 		fputs("<span class=\"pill warning\">warnings</span>", f);
+	else if (not_measured)	/* never a bare "passes" for a map a check could not judge */
+		fprintf(f, "<span class=\"pill ok\">passes, %d not measured</span>", not_measured);
 	else
 		fputs("<span class=\"pill ok\">passes</span>", f);
 }
