@@ -71,6 +71,8 @@ print(p, 'sharpness: effective resolution not measured' in o, len(d.getElementsB
 "$L" check --html sky.html --ao sky_ao.png sky_face_diffuse.png >/dev/null 2>err.txt
 check "not measured: the html verdict names the count" \
 	grep -q 'all files pass what could be measured: 1 file, 0 errors, 0 warnings, 1 not measured' sky.html
+check "not measured: the html file status is not a bare 'passes'" \
+	sh -c "grep -q '>passes, 1 not measured<' sky.html && ! grep -q '>passes<' sky.html"
 # a diffuse map whose checks all measure: no count
 oiiotool --pattern noise:type=uniform:min=0.3:max=0.6:seed=3 128x128 3 -d uint8 -o plain_col.png 2>/dev/null
 oiiotool --pattern fill:top=0.3:bottom=1 128x128 1 -d uint8 -o plain_ao.png 2>/dev/null
