@@ -88,6 +88,15 @@ oiiotool --pattern fill:top=0.3:bottom=1 128x128 1 -d uint8 -o plain_ao.png 2>/d
 "$L" check --ao plain_ao.png plain_col.png >plain.txt 2>err.txt
 check "not measured: a map with everything measured prints no such count" \
 	grep -qx "lightable check: 1 file, 0 errors, 0 warnings (rules .*)" plain.txt
+# three diffuse maps with no mesh and no AO map share one reason: one line,
+# with their count, at the default verbosity; -v names each file
+cp plain_col.png plain2_col.png && cp plain_col.png plain3_col.png
+"$L" check plain_col.png plain2_col.png plain3_col.png >three.txt 2>err.txt
+"$L" check -v plain_col.png plain2_col.png plain3_col.png >three_v.txt 2>err.txt
+check "not measured: a reason many files share prints once, with their count" \
+	sh -c "[ \$(grep -c 'baked_ao' three.txt) = 1 ] && grep -qx '3 files: info: baked_ao: not measured: no AO map and no mesh (give --ao FILE, --mesh FILE or an .asset) (-v names them)' three.txt && grep -q ', 3 not measured (rules' three.txt"
+check "not measured: -v names each file" \
+	sh -c "[ \$(grep -c '_col.png: info: baked_ao: not measured' three_v.txt) = 3 ] && ! grep -q 'files: info' three_v.txt"
 
 # ---- one axis under the rounding noise does not hide the other ----------
 # a face map soft along u (a random profile blurred by a Gaussian of sigma

@@ -409,7 +409,7 @@ static int findings_valid(const struct finding *fs, int n)
 	for (i = 0; i < n; i++) {
 		const struct finding *f = &fs[i];
 
-		if (f->severity < SEV_OFF || f->severity > SEV_ERROR || f->nregions < 0 ||
+		if (f->severity < SEV_OFF || f->severity > SEV_ERROR || f->nregions < 0 || (f->not_measured & ~1) ||
 		    f->nregions > FINDING_REGIONS_MAX || !terminated(f->check, sizeof(f->check)) ||
 		    !terminated(f->message, sizeof(f->message)) || !terminated(f->rule, sizeof(f->rule)))
 			return 0;

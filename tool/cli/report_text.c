@@ -83,10 +83,45 @@ static void put_measurements(FILE *f, const struct check_file *cf)
 	fputc('\n', f);
 }
 
+/*
+ * The files whose not-measured findings read as file i's finding k does
+ * (the same check and message); *first: whether (i, k) is the first of
+ * them, in report order.
+ */
+static int alike_not_measured(const struct check_run *run, int i, int k, int *first)
+{
+	const struct finding *fd = &run->files[i].findings[k];
+	int j, l, n = 0;
+
+	*first = 1;
+	for (j = 0; j < run->nfiles; j++) {
+		const struct check_file *cf = &run->files[j];
+
+		for (l = 0; l < cf->nfindings; l++) {
+			const struct finding *o = &cf->findings[l];
+
+			if (!o->not_measured || strcmp(o->check, fd->check) || strcmp(o->message, fd->message))
+				continue;
+			n++;
+			if (j < i || (j == i && l < k))
+				*first = 0;
+			break;	/* one per file */
+		}
+	}
+	return n;
+}
+
+/*
+ * At the default verbosity the not-measured findings print with the
+ * warnings (a map a check could not judge must not read as a pass), and
+ * those many files share (a folder of diffuse maps with no mesh: "no AO
+ * map and no mesh") once, with their count, after the files' lines; -v
+ * names each file.
+ */
 int report_text_write(FILE *f, const struct check_run *run, int verbosity, struct error *err)
 {
 	enum severity least = verbosity <= 0 ? SEV_ERROR : verbosity == 1 ? SEV_WARNING : SEV_INFO;
-	int i, k;
+	int i, k, first;
 
 	for (i = 0; i < run->nfiles; i++) {
 		const struct check_file *cf = &run->files[i];
@@ -95,9 +130,18 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 			put_measurements(f, cf);
 		for (k = 0; k < cf->nfindings; k++)
 			if (cf->findings[k].severity >= least ||
-			    (verbosity >= 1 && cf->findings[k].not_measured))
+			    (verbosity == 1 && cf->findings[k].not_measured &&
+			     alike_not_measured(run, i, k, &first) == 1))
 				put_finding(f, cf, &cf->findings[k]);
 	}
+	for (i = 0; verbosity == 1 && i < run->nfiles; i++)
+		for (k = 0; k < run->files[i].nfindings; k++) {
+			const struct finding *fd = &run->files[i].findings[k];
+			int n;
+
+			if (fd->not_measured && (n = alike_not_measured(run, i, k, &first)) > 1 && first)
+				fprintf(f, "%d files: info: %s: %s (-v names them)\n", n, fd->check, fd->message);
+		}
 	if (verbosity >= 2)
 		for (i = 0; i < run->ncast; i++) {
 			const struct cast_row *r = &run->cast[i];
