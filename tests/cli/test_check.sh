@@ -163,6 +163,17 @@ one_line "rule file syntax error gives file:line"
 printf '[rule diffuse]\nrole = diffuse\ndarkness.lvl = 0.01\n' >typo.rules
 expect_error "rule file unknown key gives file:line" "typo.rules:3: unknown key 'darkness.lvl'" "" -- check --rules typo.rules odd_col.png
 one_line "rule file unknown key gives file:line"
+# inih reads lines into a 200-byte buffer (INI_MAX_LINE); with its newline
+# and the NUL a line keeps 197 characters (docs/rules.md): one of 197 is
+# read, one of 198 refused, and the message states the limit it enforces
+long197=$(printf 'match = %0189d' 0)
+printf '[rule diffuse]\nrole = diffuse\n%s\n' "$long197" >long197.rules
+"$L" check --rules long197.rules odd_col.png >/dev/null 2>err.txt
+rc=$?
+check "rule file: a line of 197 characters is read" sh -c "[ $rc -lt 2 ] && ! grep -q 'longer than' err.txt"
+printf '[rule diffuse]\nrole = diffuse\n%s0\n' "$long197" >long198.rules
+expect_error "rule file: a line of 198 characters is refused" "long198.rules:3: line longer than 197 characters" "" -- check --rules long198.rules odd_col.png
+one_line "rule file: a line of 198 characters"
 expect_error "unknown --colorspace" "no-such-space" "" -- check --colorspace no-such-space odd_col.png
 one_line "unknown --colorspace"
 expect_error "a path that is not there (no image extension) is an error, not unchecked" "cannot open 'textures_typo'" "" -- check textures_typo

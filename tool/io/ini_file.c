@@ -36,10 +36,16 @@ static char *line_reader(char *str, int num, void *stream)
 	if (n < 0 || c->err->code)
 		return NULL;
 	c->line++;
+	/*
+	 * A line whose text and newline reach num - 1 bytes (what an fgets
+	 * into inih's num-byte buffer could cut) is refused, so num - 3
+	 * characters of text pass: 197 with inih's 200 (docs/rules.md).  The
+	 * message states that limit, not one past it.
+	 */
 	if (n >= num - 1) {
 		error_set(c->err, ERR_FORMAT,
 			  "%s:%d: line longer than %d characters (continue a long value on indented lines)",
-			  c->path, c->line, num - 2);
+			  c->path, c->line, num - 3);
 		return NULL;
 	}
 	memcpy(str, c->buf, (size_t)n + 1);
