@@ -125,6 +125,12 @@ check "one axis: a not-measured finding names the axis" \
 check "one axis: the -vv measured line says 'u 0.xx, v not measured'" \
 	grep -q '^softu_face_diffuse.png: info: measured: .*; effective resolution 0\.[0-9]* (u 0\.[0-9]*, v not measured)' softu.txt
 
+# ---- an --html page that cannot be written fails before the run ----------
+"$L" check --html nodir/report.html plain_col.png >early.txt 2>early_err.txt
+rc=$?
+check "html: a folder that does not exist is status 4, before any map is checked (no report printed)" \
+	sh -c "[ $rc = 4 ] && [ ! -s early.txt ] && grep -qx \"lightable: error: cannot write 'nodir/report.html': No such file or directory\" early_err.txt"
+
 # ---- pairing without a mesh: where each map holds content ----------------
 # a rules directory: the defaults plus a later file that turns the check on
 mkdir rules.d

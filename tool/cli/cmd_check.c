@@ -879,6 +879,20 @@ static void release_ctx(struct check_ctx *c)
 		staged_list_release(&c->staged);
 }
 
+/*
+ * The --html page's folder takes a file (fs_temp_sibling), checked before
+ * the run; the empty claim is removed, the page is written at the end.
+ */
+static int claim_html(const char *path, struct error *err)
+{
+	char tmp[4096];
+
+	if (fs_temp_sibling(path, tmp, sizeof(tmp), err))
+		return -1;
+	unlink(tmp);
+	return 0;
+}
+
 /* The worst status of the run: tool errors, then findings; a run that checked nothing is 1. */
 static int run_status(const struct check_run *run)
 {
@@ -913,6 +927,12 @@ int cmd_check(int argc, char **argv)
 	}
 	c.args = &args;
 	c.started = time(NULL);
+	/* an --html path that cannot be written fails now, not after every map is checked */
+	if (args.html_path && claim_html(args.html_path, &err)) {
+		status = cli_fail(&err, EXIT_OUTPUT);
+		release_args(&args);
+		return status;
+	}
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
 	cli_warm_up(threads, 0);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||
