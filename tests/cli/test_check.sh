@@ -54,6 +54,82 @@ oiiotool --pattern fill:top=0.39,0.39,0.39:bottom=0.42,0.42,0.42 64x64 3 --resiz
 "$L" check --format json sky_cut_face_diffuse.png >sky_cut.json 2>err.txt
 check "rounding noise: with alpha too, the smooth face map is not measured (75% of its texels counted)" \
 	test "$(json_get sky_cut.json "(r['files'][0]['measurements']['coverage'], [(d['severity'], d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness'])")" = "(0.75, [('info', 'effective resolution not measured: no detail above the 8-bit rounding noise')])"
+check "rounding noise: the finding is marked not_measured and counted in the summary" \
+	test "$(json_get sky.json "([d['not_measured'] for d in r['files'][0]['findings'] if d['check'] == 'sharpness'], r['summary']['not_measured'])")" = "([True], 2)"
+# with an AO map of spread the baked AO is measured: sharpness is the one
+# check not measured, and the default report says so (line and count)
+oiiotool --pattern fill:left=0.3:right=1 256x256 1 -d uint8 -o sky_ao.png 2>/dev/null
+"$L" check --ao sky_ao.png sky_face_diffuse.png >sky.txt 2>err.txt
+rc=$?
+check "not measured: exit 0 (not an error)" [ "$rc" = 0 ]
+check "not measured: the default summary line counts it" \
+	grep -q '^lightable check: 1 file, 0 errors, 0 warnings, 1 not measured (rules' sky.txt
+check "not measured: the default report prints its line" \
+	grep -qx 'sky_face_diffuse.png: info: sharpness: effective resolution not measured: no detail above the 8-bit rounding noise' sky.txt
+"$L" check --format json --ao sky_ao.png sky_face_diffuse.png >sky_ao.json 2>err.txt
+check "not measured: json summary.not_measured is 1" \
+	test "$(json_get sky_ao.json "r['summary']['not_measured']")" = 1
+"$L" check --format junit --ao sky_ao.png sky_face_diffuse.png >sky.xml 2>err.txt
+check "not measured: junit has the not_measured property, the line in system-out, no skipped" \
+	test "$(python3 -c "
+import sys, xml.dom.minidom as m
+d = m.parse(sys.argv[1])
+p = [e.getAttribute('value') for e in d.getElementsByTagName('property') if e.getAttribute('name') == 'not_measured']
+o = ''.join(n.data for e in d.getElementsByTagName('system-out') for n in e.childNodes)
+print(p, 'sharpness: effective resolution not measured' in o, len(d.getElementsByTagName('skipped')))" sky.xml)" = "['1'] True 0"
+"$L" check --html sky.html --ao sky_ao.png sky_face_diffuse.png >/dev/null 2>err.txt
+check "not measured: the html verdict names the count" \
+	grep -q 'all files pass what could be measured: 1 file, 0 errors, 0 warnings, 1 not measured' sky.html
+check "not measured: the html file status is not a bare 'passes'" \
+	sh -c "grep -q '>passes, 1 not measured<' sky.html && ! grep -q '>passes<' sky.html"
+# a diffuse map whose checks all measure: no count
+oiiotool --pattern noise:type=uniform:min=0.3:max=0.6:seed=3 128x128 3 -d uint8 -o plain_col.png 2>/dev/null
+oiiotool --pattern fill:top=0.3:bottom=1 128x128 1 -d uint8 -o plain_ao.png 2>/dev/null
+"$L" check --ao plain_ao.png plain_col.png >plain.txt 2>err.txt
+check "not measured: a map with everything measured prints no such count" \
+	grep -qx "lightable check: 1 file, 0 errors, 0 warnings (rules .*)" plain.txt
+# three diffuse maps with no mesh and no AO map share one reason: one line,
+# with their count, at the default verbosity; -v names each file
+cp plain_col.png plain2_col.png && cp plain_col.png plain3_col.png
+"$L" check plain_col.png plain2_col.png plain3_col.png >three.txt 2>err.txt
+"$L" check -v plain_col.png plain2_col.png plain3_col.png >three_v.txt 2>err.txt
+check "not measured: a reason many files share prints once, with their count" \
+	sh -c "[ \$(grep -c 'baked_ao' three.txt) = 1 ] && grep -qx '3 files: info: baked_ao: not measured: no AO map and no mesh (give --ao FILE, --mesh FILE or an .asset) (-v names them)' three.txt && grep -q ', 3 not measured (rules' three.txt"
+check "not measured: -v names each file" \
+	sh -c "[ \$(grep -c '_col.png: info: baked_ao: not measured' three_v.txt) = 3 ] && ! grep -q 'files: info' three_v.txt"
+
+# ---- one axis under the rounding noise does not hide the other ----------
+# a face map soft along u (a random profile blurred by a Gaussian of sigma
+# 2 texels, which reads about 0.4 to 0.6 / sigma = 0.2 to 0.3, under the
+# face limit 0.65) and constant along v (every row alike: nothing above
+# the rounding noise along v); before, the whole map was not measured
+python3 - <<'EOF'
+import math, random
+w = h = 256
+rng = random.Random(1)
+crisp = [rng.random() for _ in range(w)]
+k = [math.exp(-t * t / 8.0) for t in range(-8, 9)]
+soft = [sum(k[i] * crisp[(x + i - 8) % w] for i in range(17)) / sum(k) for x in range(w)]
+row = bytes(int(round(255 * (0.25 + 0.5 * v))) for v in soft for _ in range(3))
+open('softu.ppm', 'wb').write(b'P6\n%d %d\n255\n' % (w, h) + row * h)
+EOF
+oiiotool softu.ppm -o softu_face_diffuse.png 2>/dev/null
+"$L" check --format json softu_face_diffuse.png >softu.json 2>err.txt
+check "one axis: a map soft along u, flat along v is flagged sharpness, saying v not measured" \
+	test "$(json_get softu.json "[(d['severity'], 'u 0.' in d['message'] and ', v not measured)' in d['message']) for d in r['files'][0]['findings'] if d['check'] == 'sharpness' and not d['not_measured']]")" = "[('error', True)]"
+check "one axis: effective_resolution_uv is [u, null], u in 0.2..0.35, effective_resolution is u's" \
+	test "$(json_get softu.json "(lambda m: (0.2 < m['effective_resolution_uv'][0] < 0.35, m['effective_resolution_uv'][1], m['effective_resolution'] == m['effective_resolution_uv'][0]))(r['files'][0]['measurements'])")" = "(True, None, True)"
+check "one axis: a not-measured finding names the axis" \
+	test "$(json_get softu.json "[d['message'].split(':')[0] for d in r['files'][0]['findings'] if d['check'] == 'sharpness' and d['not_measured']]")" = "['effective resolution not measured along v']"
+"$L" check -vv softu_face_diffuse.png >softu.txt 2>err.txt
+check "one axis: the -vv measured line says 'u 0.xx, v not measured'" \
+	grep -q '^softu_face_diffuse.png: info: measured: .*; effective resolution 0\.[0-9]* (u 0\.[0-9]*, v not measured)' softu.txt
+
+# ---- an --html page that cannot be written fails before the run ----------
+"$L" check --html nodir/report.html plain_col.png >early.txt 2>early_err.txt
+rc=$?
+check "html: a folder that does not exist is status 4, before any map is checked (no report printed)" \
+	sh -c "[ $rc = 4 ] && [ ! -s early.txt ] && grep -qx \"lightable: error: cannot write 'nodir/report.html': No such file or directory\" early_err.txt"
 
 # ---- pairing without a mesh: where each map holds content ----------------
 # a rules directory: the defaults plus a later file that turns the check on
@@ -93,6 +169,17 @@ one_line "rule file syntax error gives file:line"
 printf '[rule diffuse]\nrole = diffuse\ndarkness.lvl = 0.01\n' >typo.rules
 expect_error "rule file unknown key gives file:line" "typo.rules:3: unknown key 'darkness.lvl'" "" -- check --rules typo.rules odd_col.png
 one_line "rule file unknown key gives file:line"
+# inih reads lines into a 200-byte buffer (INI_MAX_LINE); with its newline
+# and the NUL a line keeps 197 characters (docs/rules.md): one of 197 is
+# read, one of 198 refused, and the message states the limit it enforces
+long197=$(printf 'match = %0189d' 0)
+printf '[rule diffuse]\nrole = diffuse\n%s\n' "$long197" >long197.rules
+"$L" check --rules long197.rules odd_col.png >/dev/null 2>err.txt
+rc=$?
+check "rule file: a line of 197 characters is read" sh -c "[ $rc -lt 2 ] && ! grep -q 'longer than' err.txt"
+printf '[rule diffuse]\nrole = diffuse\n%s0\n' "$long197" >long198.rules
+expect_error "rule file: a line of 198 characters is refused" "long198.rules:3: line longer than 197 characters" "" -- check --rules long198.rules odd_col.png
+one_line "rule file: a line of 198 characters"
 expect_error "unknown --colorspace" "no-such-space" "" -- check --colorspace no-such-space odd_col.png
 one_line "unknown --colorspace"
 expect_error "a path that is not there (no image extension) is an error, not unchecked" "cannot open 'textures_typo'" "" -- check textures_typo
@@ -151,7 +238,7 @@ print(len(d.getElementsByTagName('testcase')), len(d.getElementsByTagName('failu
 head -c 20000 "$COL" >trunc_col.jpg
 expect_error "truncated image" "trunc_col.jpg" "" -- check trunc_col.jpg "$COL"
 one_line "truncated image"
-check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+check "truncated image: the other file is still reported" grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' stdout.txt
 
 cat >badspace.asset <<EOF
 [asset]
@@ -195,7 +282,7 @@ EOF
 expect_error "a material the mesh lacks" "badmat.asset:3: material 'Skin' is not in mesh" "" -- check badmat.asset
 one_line "a material the mesh lacks"
 check "a material the mesh lacks: its map is still checked (without the mesh)" \
-	grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' stdout.txt
+	grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' stdout.txt
 
 # ---- normal maps ----------------------------------------------------------
 # blue 0 decodes to z = -1: every texel points into the surface; blue 0.5
@@ -235,7 +322,7 @@ check "--staged: accepted once the fix is staged" [ $? = 0 ]
 (cd repo/chars && "$L" check --staged) >staged.txt 2>stderr.txt
 rc=$?
 check "--staged asset: the committed map is checked, the missing one named as the asset names it" \
-	sh -c "[ $rc = 3 ] && grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 could not be checked' staged.txt && grep -q \"head.asset:4: cannot open normal map 'no_nrm.png'\" stderr.txt"
+	sh -c "[ $rc = 3 ] && grep -q '^lightable check: 2 files, 0 errors, 0 warnings, 1 not measured, 1 could not be checked' staged.txt && grep -q \"head.asset:4: cannot open normal map 'no_nrm.png'\" stderr.txt"
 
 # ---- an asset: face maps, baked AO, blur (256 px copies keep it quick) ----
 oiiotool "$COL" --resize 256x256 -o col256.png 2>/dev/null

@@ -834,7 +834,7 @@ static void count_findings(struct check_run *run)
 {
 	int i, k;
 
-	run->errors = run->warnings = run->tool_errors = run->not_checked = 0;
+	run->errors = run->warnings = run->tool_errors = run->not_checked = run->not_measured = 0;
 	for (i = 0; i < run->nfiles; i++) {
 		const struct check_file *f = &run->files[i];
 
@@ -843,6 +843,8 @@ static void count_findings(struct check_run *run)
 		for (k = 0; k < f->nfindings; k++) {
 			run->errors += f->findings[k].severity == SEV_ERROR;
 			run->warnings += f->findings[k].severity == SEV_WARNING;
+			/* a file that failed keeps no judgement to count (its findings are partial) */
+			run->not_measured += f->findings[k].not_measured && !f->tool_error;
 		}
 	}
 }
@@ -875,6 +877,20 @@ static void release_ctx(struct check_ctx *c)
 	color_config_free(c->color);
 	if (c->staged_loaded)
 		staged_list_release(&c->staged);
+}
+
+/*
+ * The --html page's folder takes a file (fs_temp_sibling), checked before
+ * the run; the empty claim is removed, the page is written at the end.
+ */
+static int claim_html(const char *path, struct error *err)
+{
+	char tmp[4096];
+
+	if (fs_temp_sibling(path, tmp, sizeof(tmp), err))
+		return -1;
+	unlink(tmp);
+	return 0;
 }
 
 /* The worst status of the run: tool errors, then findings; a run that checked nothing is 1. */
@@ -911,6 +927,12 @@ int cmd_check(int argc, char **argv)
 	}
 	c.args = &args;
 	c.started = time(NULL);
+	/* an --html path that cannot be written fails now, not after every map is checked */
+	if (args.html_path && claim_html(args.html_path, &err)) {
+		status = cli_fail(&err, EXIT_OUTPUT);
+		release_args(&args);
+		return status;
+	}
 	threads = args.threads > 0 ? args.threads : omp_get_num_procs();
 	cli_warm_up(threads, 0);
 	if (load_setup(&c, &err) || (args.staged && enter_staged(&c, &err)) ||

@@ -1,6 +1,8 @@
 /*
  * report_text.c - the default report: one line per finding, in the order
- * the files were named, then one summary line.  Tool errors (files that
+ * the files were named, then one summary line.  At the default verbosity
+ * the lines are the warnings, the errors and every "not measured" finding
+ * (an unjudged map must not read as a pass); -v adds the other infos.  Tool errors (files that
  * could not be checked) are printed on stderr by cmd_check, not here.
  */
 #include <errno.h>
@@ -14,6 +16,15 @@ static void put_finding(FILE *f, const struct check_file *cf, const struct findi
 	if (fd->rule[0])
 		fprintf(f, " [%s]", fd->rule);
 	fputc('\n', f);
+}
+
+/* An axis's effective resolution, or "not measured" (under the rounding noise). */
+static void put_axis(FILE *f, const struct check_measurements *m, int axis)
+{
+	if (m->effective_resolution_axis[axis])
+		fprintf(f, "%.2f", m->effective_resolution_uv[axis]);
+	else
+		fputs("not measured", f);
 }
 
 static void put_measurements(FILE *f, const struct check_file *cf)
@@ -42,8 +53,13 @@ static void put_measurements(FILE *f, const struct check_file *cf)
 	if (m->has_baked_ao)
 		fprintf(f, "; baked AO k %.2f [%.2f, %.2f] r %.2f (%s)", m->baked_ao_k, m->baked_ao_k_low,
 			m->baked_ao_k_high, m->baked_ao_r, m->baked_ao_source);
-	if (m->has_effective_resolution)
-		fprintf(f, "; effective resolution %.2f", m->effective_resolution);
+	if (m->has_effective_resolution) {
+		fprintf(f, "; effective resolution %.2f (u ", m->effective_resolution);
+		put_axis(f, m, 0);
+		fputs(", v ", f);
+		put_axis(f, m, 1);
+		fputc(')', f);
+	}
 	if (m->has_normal_map)
 		fprintf(f, "; normals mean length %.3f, %.2f%% off, %.2f%% negative blue",
 			m->normal_mean_length, 100.0 * m->normal_off_length_fraction,
@@ -67,10 +83,45 @@ static void put_measurements(FILE *f, const struct check_file *cf)
 	fputc('\n', f);
 }
 
+/*
+ * The files whose not-measured findings read as file i's finding k does
+ * (the same check and message); *first: whether (i, k) is the first of
+ * them, in report order.
+ */
+static int alike_not_measured(const struct check_run *run, int i, int k, int *first)
+{
+	const struct finding *fd = &run->files[i].findings[k];
+	int j, l, n = 0;
+
+	*first = 1;
+	for (j = 0; j < run->nfiles; j++) {
+		const struct check_file *cf = &run->files[j];
+
+		for (l = 0; l < cf->nfindings; l++) {
+			const struct finding *o = &cf->findings[l];
+
+			if (!o->not_measured || strcmp(o->check, fd->check) || strcmp(o->message, fd->message))
+				continue;
+			n++;
+			if (j < i || (j == i && l < k))
+				*first = 0;
+			break;	/* one per file */
+		}
+	}
+	return n;
+}
+
+/*
+ * At the default verbosity the not-measured findings print with the
+ * warnings (a map a check could not judge must not read as a pass), and
+ * those many files share (a folder of diffuse maps with no mesh: "no AO
+ * map and no mesh") once, with their count, after the files' lines; -v
+ * names each file.
+ */
 int report_text_write(FILE *f, const struct check_run *run, int verbosity, struct error *err)
 {
 	enum severity least = verbosity <= 0 ? SEV_ERROR : verbosity == 1 ? SEV_WARNING : SEV_INFO;
-	int i, k;
+	int i, k, first;
 
 	for (i = 0; i < run->nfiles; i++) {
 		const struct check_file *cf = &run->files[i];
@@ -78,9 +129,19 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 		if (verbosity >= 2 && !cf->tool_error && cf->width > 0)
 			put_measurements(f, cf);
 		for (k = 0; k < cf->nfindings; k++)
-			if (cf->findings[k].severity >= least)
+			if (cf->findings[k].severity >= least ||
+			    (verbosity == 1 && cf->findings[k].not_measured &&
+			     alike_not_measured(run, i, k, &first) == 1))
 				put_finding(f, cf, &cf->findings[k]);
 	}
+	for (i = 0; verbosity == 1 && i < run->nfiles; i++)
+		for (k = 0; k < run->files[i].nfindings; k++) {
+			const struct finding *fd = &run->files[i].findings[k];
+			int n;
+
+			if (fd->not_measured && (n = alike_not_measured(run, i, k, &first)) > 1 && first)
+				fprintf(f, "%d files: info: %s: %s (-v names them)\n", n, fd->check, fd->message);
+		}
 	if (verbosity >= 2)
 		for (i = 0; i < run->ncast; i++) {
 			const struct cast_row *r = &run->cast[i];
@@ -101,6 +162,8 @@ int report_text_write(FILE *f, const struct check_run *run, int verbosity, struc
 			run->warnings, run->warnings == 1 ? "" : "s");
 		if (run->not_checked)
 			fprintf(f, ", %d not checked", run->not_checked);
+		if (run->not_measured)
+			fprintf(f, ", %d not measured", run->not_measured);
 		if (run->tool_errors)
 			fprintf(f, ", %d could not be checked", run->tool_errors);
 		if (!run->nrule_layers)
