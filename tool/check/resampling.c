@@ -134,7 +134,9 @@
 #define PHASE_MAX_DRIFT 2.0
 #define PHASE_DRIFT_STEPS 16
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
-#define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_line) */
+#define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_lines) */
+#define TILE_MAX 256		/* texels of a tile line at most */
+#define TILE_GROUP 8		/* tile lines summed side by side (tile_group) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
 #define TILE_REPEAT_SHARE 0.8	/* of the map's share of repeats a replicated tile shows */
 #define PI 3.14159265358979323846
@@ -705,9 +707,11 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 
 /*
  * Hann-windowed exp(-i 2 pi (f0 + d / tile) (i - centre)), d = -1, 0, 1,
- * TILE_CONTROL_BINS and -TILE_CONTROL_BINS: 2 * TILE_KERNELS * tile floats.
+ * TILE_CONTROL_BINS and -TILE_CONTROL_BINS: the 2 * TILE_KERNELS floats
+ * (re, im per d) of texel i at k + i * stride, so that the kernels of all
+ * the candidates of a pass lie texel by texel (tile_lines).
  */
-static void tile_kernels(double f0, int tile, float *k)
+static void tile_kernels(double f0, int tile, size_t stride, float *k)
 {
 	static const int bins[TILE_KERNELS] = { -1, 0, 1, TILE_CONTROL_BINS, -TILE_CONTROL_BINS };
 	int d, i;
@@ -716,7 +720,7 @@ static void tile_kernels(double f0, int tile, float *k)
 		for (i = 0; i < tile; i++) {
 			double t = i - 0.5 * (tile - 1), win = 0.5 - 0.5 * cos(2.0 * PI * (i + 0.5) / tile);
 			double a = -2.0 * PI * (f0 + (double)bins[d] / tile) * t;
-			float *o = k + 2 * ((size_t)d * (size_t)tile + (size_t)i);
+			float *o = k + (size_t)i * stride + 2 * (size_t)d;
 
 			o[0] = (float)(win * cos(a));
 			o[1] = (float)(win * sin(a));
@@ -724,30 +728,118 @@ static void tile_kernels(double f0, int tile, float *k)
 }
 
 /*
- * One tile line of 'tile' values through the kernels: adds Y(f0)^2 + 2
- * Y(f0 + 1) Y(f0 - 1) (bins) to acc[0..1] (re, im) and its magnitude to
- * acc[2]; the control's to acc[3..6].
+ * One tile line of 'tile' values through the kernels of nf candidates (k,
+ * tile_kernels' layout with stride nf * 2 * TILE_KERNELS): adds, per
+ * candidate c, Y(f0)^2 + 2 Y(f0 + 1) Y(f0 - 1) (bins) to acc[c][0..1]
+ * (re, im) and its magnitude to acc[c][2]; the control's to acc[c][3..6].
+ *
+ * Each of the nf * 2 * TILE_KERNELS sums adds its float products
+ * k v[i] as doubles in the order i = 0 .. tile - 1, as a loop per kernel
+ * did; only the sums are interleaved (texel outer), so they no longer
+ * wait on one another and the loop runs in SIMD lanes, one sum per lane:
+ * the same operations on the same values, the same bits.
  */
-static void tile_line(const float *v, const float *k, int tile, double *acc)
+static void tile_lines(const float *v, const float *k, int tile, int nf,
+		       double acc[][TILE_ACC])
 {
-	double re[TILE_KERNELS] = { 0 }, im[TILE_KERNELS] = { 0 };
-	int d, i;
+	double s[RESAMPLING_MAX_CANDIDATES * 2 * TILE_KERNELS] = { 0 };
+	int nk = nf * 2 * TILE_KERNELS, i, j, c;
 
-	for (d = 0; d < TILE_KERNELS; d++)
-		for (i = 0; i < tile; i++) {
-			re[d] += (double)(k[2 * (d * tile + i)] * v[i]);
-			im[d] += (double)(k[2 * (d * tile + i) + 1] * v[i]);
+	for (i = 0; i < tile; i++) {
+		const float *ki = k + (size_t)i * (size_t)nk;
+		float vi = v[i];
+
+		#pragma omp simd
+		for (j = 0; j < nk; j++)
+			s[j] += (double)(ki[j] * vi);
+	}
+	for (c = 0; c < nf; c++) {
+		const double *re = s + 2 * TILE_KERNELS * c, *im = re + 1;
+		double *q = acc[c];
+
+		/* re[2 d], im[2 d]: kernel d of tile_kernels' bins */
+		/* Y0^2 + 2 Y+ Y- */
+		q[0] += re[2] * re[2] - im[2] * im[2] + 2.0 * (re[0] * re[4] - im[0] * im[4]);
+		q[1] += 2.0 * re[2] * im[2] + 2.0 * (re[0] * im[4] + im[0] * re[4]);
+		q[2] += re[2] * re[2] + im[2] * im[2] + 2.0 * sqrt((re[0] * re[0] + im[0] * im[0]) *
+								   (re[4] * re[4] + im[4] * im[4]));
+		/* the control: Yc^2 (q[3..4]), |Yc|^2 (q[5]), and |Y(f0 - TILE_CONTROL_BINS)|^2 (q[6]) */
+		q[3] += re[6] * re[6] - im[6] * im[6];
+		q[4] += 2.0 * re[6] * im[6];
+		q[5] += re[6] * re[6] + im[6] * im[6];
+		q[6] += re[8] * re[8] + im[8] * im[8];
+	}
+}
+
+/*
+ * Line j of a tile: the 'tile' texels from (x, y) along axis a (0: along
+ * u) into line, the same values plane_src_at gives, with the plane's
+ * pointers read once; 0 when the mask leaves out any of them (the line
+ * says nothing).
+ */
+static int tile_gather(const struct plane_src *p, const uint8_t *mask, int x, int y, int a, int tile,
+		       float *line)
+{
+	size_t o = (size_t)y * (size_t)p->w + (size_t)x, stride = a ? (size_t)p->w : 1;
+	int ii;
+
+	if (mask)
+		for (ii = 0; ii < tile; ii++)
+			if (!mask[o + (size_t)ii * stride])
+				return 0;
+	if (p->plane) {
+		const float *src = p->plane + o;
+
+		for (ii = 0; ii < tile; ii++)
+			line[ii] = src[(size_t)ii * stride];
+	} else {
+		const float *src = p->xyz + 3 * o;
+
+		for (ii = 0; ii < tile; ii++)
+			line[ii] = plane_slope(src + 3 * (size_t)ii * stride, p->comp);
+	}
+	return 1;
+}
+
+/*
+ * Up to TILE_GROUP gathered lines of a tile, in line order, through
+ * tile_lines: each line less its mean (the window's leakage of the level,
+ * alike in every line, is coherent at any frequency: a tile of flat paint
+ * confirmed every candidate); a flat line says nothing.  How many lines
+ * counted.  Each line's sum adds its texels in order from 0.0 and its
+ * lines reach acc in order, as one line at a time did: the lines' sums are
+ * only interleaved, so they no longer wait on one another.
+ */
+static int tile_group(float (*group)[TILE_MAX], int ng, const float *k, int tile, int nf,
+		      double acc[][TILE_ACC])
+{
+	double sum[TILE_GROUP];
+	float lo[TILE_GROUP], hi[TILE_GROUP];
+	int g, ii, counted = 0;
+
+	for (g = 0; g < ng; g++) {
+		sum[g] = 0.0;
+		lo[g] = hi[g] = group[g][0];
+	}
+	for (ii = 0; ii < tile; ii++)
+		for (g = 0; g < ng; g++) {
+			float v = group[g][ii];
+
+			sum[g] += v;
+			lo[g] = v < lo[g] ? v : lo[g];
+			hi[g] = v > hi[g] ? v : hi[g];
 		}
-	/* Y0^2 + 2 Y+ Y- */
-	acc[0] += re[1] * re[1] - im[1] * im[1] + 2.0 * (re[0] * re[2] - im[0] * im[2]);
-	acc[1] += 2.0 * re[1] * im[1] + 2.0 * (re[0] * im[2] + im[0] * re[2]);
-	acc[2] += re[1] * re[1] + im[1] * im[1] + 2.0 * sqrt((re[0] * re[0] + im[0] * im[0]) *
-							     (re[2] * re[2] + im[2] * im[2]));
-	/* the control: Yc^2 (acc[3..4]), |Yc|^2 (acc[5]), and |Y(f0 - TILE_CONTROL_BINS)|^2 (acc[6]) */
-	acc[3] += re[3] * re[3] - im[3] * im[3];
-	acc[4] += 2.0 * re[3] * im[3];
-	acc[5] += re[3] * re[3] + im[3] * im[3];
-	acc[6] += re[4] * re[4] + im[4] * im[4];
+	for (g = 0; g < ng; g++) {
+		float mean = (float)(sum[g] / tile);
+
+		if (lo[g] == hi[g])
+			continue;
+		counted++;
+		for (ii = 0; ii < tile; ii++)
+			group[g][ii] -= mean;
+		tile_lines(group[g], k, tile, nf, acc);
+	}
+	return counted;
 }
 
 /*
@@ -767,7 +859,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
 	for (i = 0; i < nf; i++)
-		tile_kernels(f0[i], tile, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)i);
+		tile_kernels(f0[i], tile, 2 * TILE_KERNELS * (size_t)nf, k + 2 * TILE_KERNELS * (size_t)i);
 	/* a spread subset reads only its tiles: a small pass runs on one thread (plane_src.h) */
 	if (step > 1)
 		texels = nt * (size_t)tile * (size_t)span;
@@ -776,7 +868,8 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		int tw = a ? span : tile, th = a ? tile : span;
 		int tx = t % nx * step, ty = t / nx * step, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
 		double acc[RESAMPLING_MAX_CANDIDATES][TILE_ACC], same = 0.0, pairs = 0.0;
-		float line[256];
+		float group[TILE_GROUP][TILE_MAX];
+		int ng = 0;
 
 		/*
 		 * Tiles taller than 'tile' (keep given): the last across ends at
@@ -799,17 +892,12 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		if (x1 - x0 < tw || y1 - y0 < th)
 			continue;	/* partial tiles at the edges: too short a window */
 		for (j = 0; j < span; j++) {
-			int full = 1, ii;
+			float *line = group[ng];
+			int ii;
 
 			if (keep && !keep[a ? x0 + j : y0 + j])
 				continue;
-			for (ii = 0; ii < tile && full; ii++) {
-				int x = a ? x0 + j : x0 + ii, y = a ? y0 + ii : y0 + j;
-
-				full = !mask || mask[(size_t)y * (size_t)w + (size_t)x];
-				line[ii] = full ? plane_src_at(plane0, x, y) : 0.0f;
-			}
-			if (!full)
+			if (!tile_gather(plane0, mask, a ? x0 + j : x0, a ? y0 : y0 + j, a, tile, line))
 				continue;
 			if (axis->nearest) {
 				lines++;
@@ -817,30 +905,13 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 					pairs += 1.0;
 					same += line[ii] == line[ii - 1];
 				}
-			} else {
-				/*
-				 * The line without its mean: the window's leakage of
-				 * the level, alike in every line, is coherent at any
-				 * frequency (a tile of flat paint confirmed every
-				 * candidate); a flat line says nothing.
-				 */
-				double sum = 0.0;
-				float lo = line[0], hi = line[0];
-
-				for (ii = 0; ii < tile; ii++) {
-					sum += line[ii];
-					lo = line[ii] < lo ? line[ii] : lo;
-					hi = line[ii] > hi ? line[ii] : hi;
-				}
-				if (lo == hi)
-					continue;
-				lines++;
-				for (ii = 0; ii < tile; ii++)
-					line[ii] -= (float)(sum / tile);
-				for (c = 0; c < nf; c++)
-					tile_line(line, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)c, tile, acc[c]);
+			} else if (++ng == TILE_GROUP) {
+				lines += tile_group(group, ng, k, tile, nf, acc);
+				ng = 0;
 			}
 		}
+		if (ng)
+			lines += tile_group(group, ng, k, tile, nf, acc);
 		if (lines < TILE_MIN_LINES)
 			continue;
 		if (axis->nearest) {
