@@ -79,11 +79,13 @@ static void set_axis(struct sharpness_result *out, int a, const struct resamplin
  */
 static int tile_readings(const struct plane_src *plane0, const uint8_t *mask,
 			 const struct resampling_result *rs, const struct band_energy *bands,
-			 double rounding, struct sharpness_tiles *tiles, struct error *err)
+			 const struct sharpness_shown *shown, double rounding, struct sharpness_tiles *tiles,
+			 struct error *err)
 {
 	size_t n = (size_t)bands->nx * (size_t)bands->ny, t;
 	signed char *shows[2] = { NULL, NULL };
 	const struct resampling_axis *ax[2] = { &rs->u, &rs->v };
+	const signed char *kept;
 	int a, b, ret = -1;
 
 	tiles->tile = bands->tile;
@@ -102,8 +104,18 @@ static int tile_readings(const struct plane_src *plane0, const uint8_t *mask,
 			error_set(err, ERR_NOMEM, "out of memory measuring tiles");
 			goto cleanup;
 		}
-		if (resampling_tiles(plane0, mask, ax[a], a, bands->tile, bands->nx, bands->ny,
-				     shows[a], err))
+		/*
+		 * The confirmation judged these tiles for this source already
+		 * when its layout was the bands' (sharpness_shown): the same
+		 * verdicts, not judged twice.  A replication's tiles are not
+		 * kept (its confirmation reads no tiles).
+		 */
+		kept = ax[a]->nearest ? NULL : sharpness_shown_find(shown, a, ax[a]->source, bands->tile,
+								   bands->nx, bands->ny);
+		if (kept)
+			memcpy(shows[a], kept, n);
+		else if (resampling_tiles(plane0, mask, ax[a], a, bands->tile, bands->nx, bands->ny,
+					  shows[a], err))
 			goto cleanup;
 	}
 	for (t = 0; t < n; t++) {
@@ -135,7 +147,7 @@ cleanup:
 int measure_sharpness_analyse(const struct plane_src *planes, int nplanes, const uint8_t *mask,
 			      int tile, int resample, const char *what, struct band_energy *bands,
 			      struct resampling_collect **rc, struct resampling_result *rs,
-			      double blur[2], struct error *err)
+			      double blur[2], struct sharpness_shown *shown, struct error *err)
 {
 	struct band_energy_request req = { BAND_MAX, tile, NULL, NULL, 0 };
 	double total = 0.0;
@@ -171,7 +183,7 @@ int measure_sharpness_analyse(const struct plane_src *planes, int nplanes, const
 		return 0;
 	if (resampling_detect(*rc, &planes[0], mask, bands->blockiness, rs, err))
 		return -1;
-	return sharpness_confirm(&planes[0], mask, rs, blur, err);
+	return sharpness_confirm(&planes[0], mask, rs, blur, shown, err);
 }
 
 static int sharpness_of_planes(const struct plane_src *planes, int nplanes, const uint8_t *mask,
@@ -181,10 +193,13 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	struct band_energy bands;
 	struct resampling_collect *rc = NULL;
 	struct resampling_result rs;
+	struct sharpness_shown shown;
 	double blur[2], read[2], src[2];
 	int a, b, done, ret = -1;
 
-	if (measure_sharpness_analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, err))
+	memset(&shown, 0, sizeof(shown));
+	if (measure_sharpness_analyse(planes, nplanes, mask, tile, 1, what, &bands, &rc, &rs, blur, &shown,
+				      err))
 		goto cleanup;
 	/*
 	 * The blur part of an axis across one found enlarged is read on the
@@ -244,10 +259,11 @@ static int sharpness_of_planes(const struct plane_src *planes, int nplanes, cons
 	}
 	/* fmin of NAN and x is x: an axis not measured leaves the other's */
 	out->effective_resolution = fmin(out->effective_resolution_uv[0], out->effective_resolution_uv[1]);
-	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, rounding, tiles, err))
+	if (tiles && tile_readings(&planes[0], mask, &rs, &bands, &shown, rounding, tiles, err))
 		goto cleanup;
 	ret = 0;
 cleanup:
+	sharpness_shown_release(&shown);
 	band_energy_release(&bands);
 	resampling_collect_free(rc);
 	return ret;

@@ -356,9 +356,62 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 	return 0;
 }
 
+void sharpness_shown_release(struct sharpness_shown *s)
+{
+	int a;
+
+	if (!s)
+		return;
+	for (a = 0; a < 2; a++) {
+		free(s->shows[a]);
+		s->shows[a] = NULL;
+	}
+}
+
+const signed char *sharpness_shown_find(const struct sharpness_shown *s, int a, int source, int tile,
+					int nx, int ny)
+{
+	int i;
+
+	if (!s || !s->shows[a] || s->tile[a] != tile || s->nx[a] != nx || s->ny[a] != ny)
+		return NULL;
+	for (i = 0; i < s->ncand[a]; i++)
+		if (s->cand[a][i] == source)
+			return s->shows[a] + (size_t)i * (size_t)nx * (size_t)ny;
+	return NULL;
+}
+
+/*
+ * Keeps the verdicts of a pass on all lines for sharpness_shown_find (a
+ * later pass on the same axis replaces them); without memory it keeps
+ * none, and the readings judge the tiles again.
+ */
+static void shown_keep(struct sharpness_shown *s, int a, const struct resampling_axis *ax, int nx, int ny,
+		       const signed char *shows)
+{
+	size_t n = (size_t)nx * (size_t)ny * (size_t)ax->ncand;
+	signed char *copy = malloc(n);
+
+	free(s->shows[a]);
+	s->shows[a] = copy;
+	if (!copy)
+		return;
+	memcpy(copy, shows, n);
+	s->tile[a] = CONFIRM_TILE;
+	s->nx[a] = nx;
+	s->ny[a] = ny;
+	s->ncand[a] = ax->ncand;
+	memcpy(s->cand[a], ax->cand, sizeof(s->cand[a]));
+}
+
+/*
+ * Axis a's candidates in tiles of CONFIRM_TILE by span lines (keep: only
+ * those lines); with shown given (only on all lines), the verdicts are
+ * kept there too.
+ */
 static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 			   struct resampling_axis *ax, int a, double blur, int span, const uint8_t *keep,
-			   int whole, struct error *err)
+			   int whole, struct sharpness_shown *shown, struct error *err)
 {
 	int tw = a ? span : CONFIRM_TILE, th = a ? CONFIRM_TILE : span;
 	int nx = tiles_across(plane0->w, tw, a && whole), ny = tiles_across(plane0->h, th, !a && whole);
@@ -383,6 +436,8 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 		free(phase);
 		return -1;
 	}
+	if (shown && !keep)
+		shown_keep(shown, a, ax, nx, ny, shows);
 	for (i = 0; i < ax->ncand; i++) {
 		const signed char *s = shows + (size_t)i * (size_t)nx * (size_t)ny;
 
@@ -444,7 +499,7 @@ static int confirm_across(const struct plane_src *plane0, const uint8_t *mask,
 	for (i = 0; i < k; i++)
 		keep[lines[i]] = 1;
 	span = (int)ceil((double)CONFIRM_TILE * n / k);
-	ret = confirm_locally(plane0, mask, ax, a, blur, span < n ? span : n, keep, other->nearest,
+	ret = confirm_locally(plane0, mask, ax, a, blur, span < n ? span : n, keep, other->nearest, NULL,
 			      err);
 	free(keep);
 	free(lines);
@@ -496,7 +551,8 @@ static int scan_if_allowed(const struct plane_src *plane0, const uint8_t *mask,
  * source).
  */
 int sharpness_confirm(const struct plane_src *plane0, const uint8_t *mask,
-		      struct resampling_result *rs, const double blur[2], struct error *err)
+		      struct resampling_result *rs, const double blur[2],
+		      struct sharpness_shown *shown, struct error *err)
 {
 	struct resampling_result found;
 
@@ -515,7 +571,7 @@ int sharpness_confirm(const struct plane_src *plane0, const uint8_t *mask,
 	 * replication's source (skin.tga's nearest 4x in v).
 	 */
 	found = *rs;
-	if (confirm_locally(plane0, mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, 0, err))
+	if (confirm_locally(plane0, mask, &rs->v, 1, blur[1], CONFIRM_TILE, NULL, 0, shown, err))
 		return -1;
 	if (rs->v.detected) {
 		if (confirm_across(plane0, mask, &rs->u, 0, blur[0], &rs->v, err))
@@ -523,7 +579,7 @@ int sharpness_confirm(const struct plane_src *plane0, const uint8_t *mask,
 	} else {
 		struct resampling_axis all;
 
-		if (confirm_locally(plane0, mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0, err) ||
+		if (confirm_locally(plane0, mask, &rs->u, 0, blur[0], CONFIRM_TILE, NULL, 0, shown, err) ||
 		    scan_if_allowed(plane0, mask, &rs->u, &found.u, 0, blur, &rs->v, err) ||
 		    scan_if_allowed(plane0, mask, &rs->v, &found.v, 1, blur, &rs->u, err))
 			return -1;

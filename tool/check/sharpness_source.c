@@ -140,7 +140,7 @@ int sharpness_blur_decimated(const struct plane_src *planes, int nplanes, const 
 		return 0;
 	if (decimate(planes, nplanes, mask, a, ax, dec, &buf, &dmask, err))
 		return -1;
-	ret = measure_sharpness_analyse(dec, nplanes, dmask, 0, 0, what, &bands, &rc, &rs, blur,
+	ret = measure_sharpness_analyse(dec, nplanes, dmask, 0, 0, what, &bands, &rc, &rs, blur, NULL,
 					&local);
 	band_energy_release(&bands);
 	resampling_collect_free(rc);
@@ -288,7 +288,7 @@ static int source_reading(const struct plane_src *planes, int nplanes, const uin
 		cur = back[a];
 		cmask = bmask[a];
 	}
-	ret = measure_sharpness_analyse(cur, nplanes, cmask, 0, 0, what, &bands, &rc, &none, blur,
+	ret = measure_sharpness_analyse(cur, nplanes, cmask, 0, 0, what, &bands, &rc, &none, blur, NULL,
 					&local);
 	band_energy_release(&bands);
 	resampling_collect_free(rc);
