@@ -500,11 +500,14 @@ static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct 
 	unsigned *su = calloc((size_t)w * 2 * (size_t)nthreads, sizeof(unsigned));
 	unsigned *sv = calloc((size_t)h * 2, sizeof(unsigned));
 	float *bufs = malloc((size_t)w * 2 * (size_t)nthreads * sizeof(float));
+	uint8_t *ones = mask ? NULL : malloc((size_t)w);	/* the rows of no mask: all texels in */
 
-	if (!su || !sv || !bufs) {
+	if (!su || !sv || !bufs || (!mask && !ones)) {
 		error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
 		goto cleanup;
 	}
+	if (ones)
+		memset(ones, 1, (size_t)w);
 	#pragma omp parallel if ((size_t)w * (size_t)h >= PLANE_PARALLEL_TEXELS)
 	{
 		int tt = omp_get_thread_num(), y0, y1, yy, xx;
@@ -514,23 +517,24 @@ static int count_repeats(const struct plane_src *p, const uint8_t *mask, struct 
 		plane_thread_band(h, 1, tt, omp_get_num_threads(), &y0, &y1);
 		for (yy = y0 > 0 ? y0 : 1; yy < y1; yy++) {
 			const float *r = plane_src_row(p, yy, b0), *ru = plane_src_row(p, yy - 1, b1);
-			const uint8_t *m = mask ? mask + (size_t)yy * (size_t)w : NULL;
-			const uint8_t *mu = mask ? m - w : NULL;
+			const uint8_t *m = mask ? mask + (size_t)yy * (size_t)w : ones;
+			const uint8_t *mu = mask ? m - w : ones;
 			unsigned vs = 0, vp = 0;
 
+			/*
+			 * Without branches, in SIMD lanes: every count is an
+			 * integer sum, the same in any order.
+			 */
+			#pragma omp simd reduction(+:vs, vp)
 			for (xx = 1; xx < w; xx++) {
 				float a = r[xx - 1], b = r[xx], c = ru[xx - 1], d = ru[xx];
+				unsigned in = (m[xx] != 0) & (m[xx - 1] != 0) & (mu[xx] != 0) & (mu[xx - 1] != 0);
+				unsigned du = in & ((a != c) | (b != d)), dv = in & ((a != b) | (c != d));
 
-				if (m && !(m[xx] && m[xx - 1] && mu[xx] && mu[xx - 1]))
-					continue;
-				if (a != c || b != d) {
-					pairs[xx]++;
-					same[xx] += a == b;
-				}
-				if (a != b || c != d) {
-					vp++;
-					vs += b == d;
-				}
+				pairs[xx] += du;
+				same[xx] += du & (a == b);
+				vp += dv;
+				vs += dv & (b == d);
 			}
 			sv[2 * (size_t)yy] = vs;
 			sv[2 * (size_t)yy + 1] = vp;
@@ -562,6 +566,7 @@ cleanup:
 	free(su);
 	free(sv);
 	free(bufs);
+	free(ones);
 	return ret;
 }
 
