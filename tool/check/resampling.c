@@ -713,8 +713,8 @@ int resampling_detect(struct resampling_collect *c, const struct plane_src *plan
 /*
  * Hann-windowed exp(-i 2 pi (f0 + d / tile) (i - centre)), d = -1, 0, 1,
  * TILE_CONTROL_BINS and -TILE_CONTROL_BINS: the 2 * TILE_KERNELS floats
- * (re, im per d) of texel i at k + i * stride, so that the kernels of all
- * the candidates of a pass lie texel by texel (tile_lines).
+ * (re, im per d) of texel i at k + i * stride, so that a line's sums read
+ * them texel by texel (tile_lines).
  */
 static void tile_kernels(double f0, int tile, size_t stride, float *k)
 {
@@ -733,30 +733,37 @@ static void tile_kernels(double f0, int tile, size_t stride, float *k)
 }
 
 /*
- * One tile line of 'tile' values through the kernels of nf candidates (k,
- * tile_kernels' layout with stride nf * 2 * TILE_KERNELS): adds, per
- * candidate c, Y(f0)^2 + 2 Y(f0 + 1) Y(f0 - 1) (bins) to acc[c][0..1]
- * (re, im) and its magnitude to acc[c][2]; the control's to acc[c][3..6].
+ * One tile line of 'tile' values through the kernels of nf candidates (k:
+ * candidate c's, tile_kernels' layout with stride 2 * TILE_KERNELS, at k +
+ * c * 2 * TILE_KERNELS * tile): adds, per candidate c, Y(f0)^2 + 2 Y(f0 +
+ * 1) Y(f0 - 1) (bins) to acc[c][0..1] (re, im) and its magnitude to
+ * acc[c][2]; the control's to acc[c][3..6].
  *
- * Each of the nf * 2 * TILE_KERNELS sums adds its float products
+ * Each of a candidate's 2 * TILE_KERNELS sums adds its float products
  * k v[i] as doubles in the order i = 0 .. tile - 1, as a loop per kernel
- * did; only the sums are interleaved (texel outer), so they no longer
- * wait on one another and the loop runs in SIMD lanes, one sum per lane:
- * the same operations on the same values, the same bits.
+ * did; only the sums are interleaved (texel outer, the sums in registers),
+ * so they no longer wait on one another: the same operations on the same
+ * values, the same bits.
  */
 static void tile_lines(const float *v, const float *k, int tile, int nf,
 		       double acc[][TILE_ACC])
 {
-	double s[RESAMPLING_MAX_CANDIDATES * 2 * TILE_KERNELS] = { 0 };
-	int nk = nf * 2 * TILE_KERNELS, i, j, c;
+	double s[RESAMPLING_MAX_CANDIDATES * 2 * TILE_KERNELS];
+	int i, j, c;
 
-	for (i = 0; i < tile; i++) {
-		const float *ki = k + (size_t)i * (size_t)nk;
-		float vi = v[i];
+	for (c = 0; c < nf; c++) {
+		const float *kc = k + 2 * TILE_KERNELS * (size_t)tile * (size_t)c;
+		double sc[2 * TILE_KERNELS] = { 0 };
 
-		#pragma omp simd
-		for (j = 0; j < nk; j++)
-			s[j] += (double)(ki[j] * vi);
+		for (i = 0; i < tile; i++) {
+			const float *ki = kc + 2 * TILE_KERNELS * (size_t)i;
+			float vi = v[i];
+
+			#pragma GCC unroll 10
+			for (j = 0; j < 2 * TILE_KERNELS; j++)
+				sc[j] += (double)(ki[j] * vi);
+		}
+		memcpy(s + 2 * TILE_KERNELS * c, sc, sizeof(sc));
 	}
 	for (c = 0; c < nf; c++) {
 		const double *re = s + 2 * TILE_KERNELS * c, *im = re + 1;
@@ -864,7 +871,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	if (!k)
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
 	for (i = 0; i < nf; i++)
-		tile_kernels(f0[i], tile, 2 * TILE_KERNELS * (size_t)nf, k + 2 * TILE_KERNELS * (size_t)i);
+		tile_kernels(f0[i], tile, 2 * TILE_KERNELS, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)i);
 	/* a spread subset reads only its tiles: a small pass runs on one thread (plane_src.h) */
 	if (step > 1)
 		texels = nt * (size_t)tile * (size_t)span;
