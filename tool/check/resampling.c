@@ -135,8 +135,7 @@
 #define PHASE_DRIFT_STEPS 16
 #define TILE_KERNELS 5		/* f0 - 1, f0, f0 + 1 bins, the control and f0 - TILE_CONTROL_BINS */
 #define TILE_ACC 7		/* a candidate's sums over a tile's lines (tile_lines) */
-#define TILE_MAX 256		/* texels of a tile line at most */
-#define TILE_GROUP 8		/* tile lines summed side by side (tile_group) */
+#define TILE_GROUP 16		/* tile lines summed side by side (tile_group) */
 #define TILE_MIN_LINES 8	/* fully masked lines a tile needs to be judged */
 #define TILE_REPEAT_SHARE 0.8	/* of the map's share of repeats a replicated tile shows */
 #define PI 3.14159265358979323846
@@ -784,45 +783,50 @@ static void tile_lines(const float *v, const float *k, int tile, int nf,
 }
 
 /*
- * Line j of a tile: the 'tile' texels from (x, y) along axis a (0: along
- * u) into line, the same values plane_src_at gives, with the plane's
- * pointers read once; 0 when the mask leaves out any of them (the line
- * says nothing).
+ * The tile at (x0, y0) of 'span' lines of 'tile' texels along axis a (0:
+ * lines along u, one per row): line j into block + j * tile, the same
+ * values plane_src_at gives; ok[j] 0 when the mask leaves out any of its
+ * texels (the line says nothing).  Read row by row, each row's texels in
+ * order: a column read alone steps by the map's width, whose 4 KiB
+ * multiples all fall in one set of the L1 cache.
  */
-static int tile_gather(const struct plane_src *p, const uint8_t *mask, int x, int y, int a, int tile,
-		       float *line)
+static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, int y0, int a, int tile,
+			int span, float *block, int *ok)
 {
-	size_t o = (size_t)y * (size_t)p->w + (size_t)x, stride = a ? (size_t)p->w : 1;
-	int ii;
+	size_t w = (size_t)p->w;
+	int rows = a ? tile : span, n = a ? span : tile, r, i;
 
-	if (mask)
-		for (ii = 0; ii < tile; ii++)
-			if (!mask[o + (size_t)ii * stride])
-				return 0;
-	if (p->plane) {
-		const float *src = p->plane + o;
+	for (i = 0; i < span; i++)
+		ok[i] = 1;
+	for (r = 0; r < rows; r++) {
+		size_t o = (size_t)(y0 + r) * w + (size_t)x0;
+		/* a: row r holds texel r of every line; else it is line r */
+		size_t step = a ? (size_t)tile : 1;
+		float *dst = a ? block + r : block + (size_t)r * (size_t)tile;
 
-		for (ii = 0; ii < tile; ii++)
-			line[ii] = src[(size_t)ii * stride];
-	} else {
-		const float *src = p->xyz + 3 * o;
-
-		for (ii = 0; ii < tile; ii++)
-			line[ii] = plane_slope(src + 3 * (size_t)ii * stride, p->comp);
+		if (mask)
+			for (i = 0; i < n; i++)
+				ok[a ? i : r] &= mask[o + (size_t)i] != 0;
+		if (p->plane)
+			for (i = 0; i < n; i++)
+				dst[(size_t)i * step] = p->plane[o + (size_t)i];
+		else
+			for (i = 0; i < n; i++)
+				dst[(size_t)i * step] = plane_slope(p->xyz + 3 * (o + (size_t)i), p->comp);
 	}
-	return 1;
 }
 
 /*
- * Up to TILE_GROUP gathered lines of a tile, in line order, through
- * tile_lines: each line less its mean (the window's leakage of the level,
- * alike in every line, is coherent at any frequency: a tile of flat paint
- * confirmed every candidate); a flat line says nothing.  How many lines
- * counted.  Each line's sum adds its texels in order from 0.0 and its
- * lines reach acc in order, as one line at a time did: the lines' sums are
- * only interleaved, so they no longer wait on one another.
+ * Up to TILE_GROUP gathered lines of a tile (lines + g * tile, those with
+ * ok[g]), in line order, through tile_lines: each line less its mean (the
+ * window's leakage of the level, alike in every line, is coherent at any
+ * frequency: a tile of flat paint confirmed every candidate); a flat line
+ * says nothing.  How many lines counted.  Each line's sum adds its texels
+ * in order from 0.0 and its lines reach acc in order, as one line at a
+ * time did: the lines' sums are only interleaved, so they no longer wait
+ * on one another.
  */
-static int tile_group(float (*group)[TILE_MAX], int ng, const float *k, int tile, int nf,
+static int tile_group(float *lines, const int *ok, int ng, const float *k, int tile, int nf,
 		      double acc[][TILE_ACC])
 {
 	double sum[TILE_GROUP];
@@ -831,25 +835,25 @@ static int tile_group(float (*group)[TILE_MAX], int ng, const float *k, int tile
 
 	for (g = 0; g < ng; g++) {
 		sum[g] = 0.0;
-		lo[g] = hi[g] = group[g][0];
+		lo[g] = hi[g] = lines[(size_t)g * (size_t)tile];
 	}
 	for (ii = 0; ii < tile; ii++)
 		for (g = 0; g < ng; g++) {
-			float v = group[g][ii];
+			float v = lines[(size_t)g * (size_t)tile + (size_t)ii];
 
 			sum[g] += v;
 			lo[g] = v < lo[g] ? v : lo[g];
 			hi[g] = v > hi[g] ? v : hi[g];
 		}
 	for (g = 0; g < ng; g++) {
-		float mean = (float)(sum[g] / tile);
+		float mean = (float)(sum[g] / tile), *line = lines + (size_t)g * (size_t)tile;
 
-		if (lo[g] == hi[g])
+		if (!ok[g] || lo[g] == hi[g])
 			continue;
 		counted++;
 		for (ii = 0; ii < tile; ii++)
-			group[g][ii] -= mean;
-		tile_lines(group[g], k, tile, nf, acc);
+			line[ii] -= mean;
+		tile_lines(line, k, tile, nf, acc);
 	}
 	return counted;
 }
@@ -867,9 +871,17 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	int w = plane0->w, h = plane0->h, t, i;
 	size_t nt = (size_t)nx * (size_t)ny, texels = (size_t)w * (size_t)h;
 	float *k = malloc(2 * TILE_KERNELS * (size_t)tile * (size_t)nf * sizeof(float));
+	/* per thread: a tile's lines (tile_gather) and their mask verdicts */
+	size_t per = (size_t)span * (size_t)tile;
+	float *blocks = malloc(per * (size_t)omp_get_max_threads() * sizeof(float));
+	int *oks = malloc((size_t)span * (size_t)omp_get_max_threads() * sizeof(int));
 
-	if (!k)
+	if (!k || !blocks || !oks) {
+		free(k);
+		free(blocks);
+		free(oks);
 		return error_set(err, ERR_NOMEM, "out of memory looking for resampling in a %dx%d map", w, h);
+	}
 	for (i = 0; i < nf; i++)
 		tile_kernels(f0[i], tile, 2 * TILE_KERNELS, k + 2 * TILE_KERNELS * (size_t)tile * (size_t)i);
 	/* a spread subset reads only its tiles: a small pass runs on one thread (plane_src.h) */
@@ -878,10 +890,10 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	#pragma omp parallel for schedule(dynamic, 1) if (texels >= PLANE_PARALLEL_TEXELS)
 	for (t = 0; t < nx * ny; t++) {
 		int tw = a ? span : tile, th = a ? tile : span;
-		int tx = t % nx * step, ty = t / nx * step, x0 = tx * tw, y0 = ty * th, lines = 0, j, c, x1, y1;
+		int tx = t % nx * step, ty = t / nx * step, x0 = tx * tw, y0 = ty * th, lines = 0, c, x1, y1;
 		double acc[RESAMPLING_MAX_CANDIDATES][TILE_ACC], same = 0.0, pairs = 0.0;
-		float group[TILE_GROUP][TILE_MAX];
-		int ng = 0;
+		float *block = blocks + per * (size_t)omp_get_thread_num();
+		int *ok = oks + (size_t)span * (size_t)omp_get_thread_num(), j, j0;
 
 		/*
 		 * Tiles taller than 'tile' (keep given): the last across ends at
@@ -903,27 +915,23 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		}
 		if (x1 - x0 < tw || y1 - y0 < th)
 			continue;	/* partial tiles at the edges: too short a window */
+		tile_gather(plane0, mask, x0, y0, a, tile, span, block, ok);
 		for (j = 0; j < span; j++) {
-			float *line = group[ng];
+			const float *line = block + (size_t)j * (size_t)tile;
 			int ii;
 
-			if (keep && !keep[a ? x0 + j : y0 + j])
+			ok[j] &= !keep || keep[(a ? x0 : y0) + j];
+			if (!axis->nearest || !ok[j])
 				continue;
-			if (!tile_gather(plane0, mask, a ? x0 + j : x0, a ? y0 : y0 + j, a, tile, line))
-				continue;
-			if (axis->nearest) {
-				lines++;
-				for (ii = 1; ii < tile; ii++) {
-					pairs += 1.0;
-					same += line[ii] == line[ii - 1];
-				}
-			} else if (++ng == TILE_GROUP) {
-				lines += tile_group(group, ng, k, tile, nf, acc);
-				ng = 0;
+			lines++;
+			for (ii = 1; ii < tile; ii++) {
+				pairs += 1.0;
+				same += line[ii] == line[ii - 1];
 			}
 		}
-		if (ng)
-			lines += tile_group(group, ng, k, tile, nf, acc);
+		for (j0 = 0; j0 < span && !axis->nearest; j0 += TILE_GROUP)
+			lines += tile_group(block + (size_t)j0 * (size_t)tile, ok + j0,
+					    span - j0 < TILE_GROUP ? span - j0 : TILE_GROUP, k, tile, nf, acc);
 		if (lines < TILE_MIN_LINES)
 			continue;
 		if (axis->nearest) {
@@ -956,6 +964,8 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		}
 	}
 	free(k);
+	free(blocks);
+	free(oks);
 	return 0;
 }
 
