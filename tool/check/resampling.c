@@ -791,28 +791,33 @@ static void tile_lines(const float *v, const float *k, int tile, int nf,
  * multiples all fall in one set of the L1 cache.
  */
 static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, int y0, int a, int tile,
-			int span, float *block, int *ok)
+			int span, float *block, uint8_t *ok)
 {
 	size_t w = (size_t)p->w;
 	int rows = a ? tile : span, n = a ? span : tile, r, i;
 
-	for (i = 0; i < span; i++)
-		ok[i] = 1;
+	memset(ok, 1, (size_t)span);
 	for (r = 0; r < rows; r++) {
 		size_t o = (size_t)(y0 + r) * w + (size_t)x0;
-		/* a: row r holds texel r of every line; else it is line r */
-		size_t step = a ? (size_t)tile : 1;
+		const uint8_t *m = mask ? mask + o : NULL;
 		float *dst = a ? block + r : block + (size_t)r * (size_t)tile;
 
-		if (mask)
+		/* a: row r holds texel r of every line; else it is line r */
+		if (m && a) {
+			#pragma omp simd
 			for (i = 0; i < n; i++)
-				ok[a ? i : r] &= mask[o + (size_t)i] != 0;
-		if (p->plane)
+				ok[i] &= m[i] != 0;
+		} else if (m) {
+			ok[r] = !memchr(m, 0, (size_t)n);
+		}
+		if (p->plane && !a)
+			memcpy(dst, p->plane + o, (size_t)n * sizeof(float));
+		else if (p->plane)
 			for (i = 0; i < n; i++)
-				dst[(size_t)i * step] = p->plane[o + (size_t)i];
+				dst[(size_t)i * (size_t)tile] = p->plane[o + (size_t)i];
 		else
 			for (i = 0; i < n; i++)
-				dst[(size_t)i * step] = plane_slope(p->xyz + 3 * (o + (size_t)i), p->comp);
+				dst[(size_t)i * (size_t)(a ? tile : 1)] = plane_slope(p->xyz + 3 * (o + (size_t)i), p->comp);
 	}
 }
 
@@ -826,7 +831,7 @@ static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, 
  * time did: the lines' sums are only interleaved, so they no longer wait
  * on one another.
  */
-static int tile_group(float *lines, const int *ok, int ng, const float *k, int tile, int nf,
+static int tile_group(float *lines, const uint8_t *ok, int ng, const float *k, int tile, int nf,
 		      double acc[][TILE_ACC])
 {
 	double sum[TILE_GROUP];
@@ -874,7 +879,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 	/* per thread: a tile's lines (tile_gather) and their mask verdicts */
 	size_t per = (size_t)span * (size_t)tile;
 	float *blocks = malloc(per * (size_t)omp_get_max_threads() * sizeof(float));
-	int *oks = malloc((size_t)span * (size_t)omp_get_max_threads() * sizeof(int));
+	uint8_t *oks = malloc((size_t)span * (size_t)omp_get_max_threads());
 
 	if (!k || !blocks || !oks) {
 		free(k);
@@ -893,7 +898,8 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		int tx = t % nx * step, ty = t / nx * step, x0 = tx * tw, y0 = ty * th, lines = 0, c, x1, y1;
 		double acc[RESAMPLING_MAX_CANDIDATES][TILE_ACC], same = 0.0, pairs = 0.0;
 		float *block = blocks + per * (size_t)omp_get_thread_num();
-		int *ok = oks + (size_t)span * (size_t)omp_get_thread_num(), j, j0;
+		uint8_t *ok = oks + (size_t)span * (size_t)omp_get_thread_num();
+		int j, j0;
 
 		/*
 		 * Tiles taller than 'tile' (keep given): the last across ends at
