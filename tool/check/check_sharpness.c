@@ -42,7 +42,13 @@ static void axis_text(const struct check_measurements *m, int axis, char *out, s
 		snprintf(out, size, "not measured");
 }
 
-/* Marks the counted texels of every tile below the limit; their bounding box into b. */
+/*
+ * Marks the counted texels of every tile below the limit; their bounding
+ * box into b.  As check_heat per texel, in the same order (a heat cell's
+ * float sum takes its additions in the order it always did), with the
+ * rows' pointers taken once; a row's first and last counted texels give
+ * the box what all of them would.
+ */
 static void heat_soft_tiles(struct map_state *s, const struct sharpness_tiles *t, double limit,
 			    struct bbox *b)
 {
@@ -52,17 +58,33 @@ static void heat_soft_tiles(struct map_state *s, const struct sharpness_tiles *t
 	for (ty = 0; ty < t->ny; ty++)
 		for (tx = 0; tx < t->nx; tx++) {
 			float r = t->resolution[ty * t->nx + tx];
-			int x1 = (tx + 1) * t->tile < s->w ? (tx + 1) * t->tile : s->w;
+			int x0 = tx * t->tile, x1 = (tx + 1) * t->tile < s->w ? (tx + 1) * t->tile : s->w;
 			int y1 = (ty + 1) * t->tile < s->h ? (ty + 1) * t->tile : s->h;
 
 			if (!(r < limit))
 				continue;
-			for (y = ty * t->tile; y < y1; y++)
-				for (x = tx * t->tile; x < x1; x++)
-					if (!s->mask || s->mask[(size_t)y * (size_t)s->w + (size_t)x]) {
-						check_heat(s, x, y, 1.0f);
-						bbox_add(b, x, y);
-					}
+			for (y = ty * t->tile; y < y1; y++) {
+				size_t row = (size_t)y * (size_t)s->w;
+				const uint8_t *m = s->mask ? s->mask + row : NULL;
+				uint8_t *fl = s->heat && s->flagged ? s->flagged + row : NULL;
+				float *heat = s->heat ? s->heat + (size_t)s->thumb_y[y] * (size_t)s->tw : NULL;
+				int first = -1, last = -1;
+
+				for (x = x0; x < x1; x++) {
+					if (m && !m[x])
+						continue;
+					if (fl)
+						fl[x] = 1;
+					if (heat)
+						heat[s->thumb_x[x]] += 1.0f;
+					first = first < 0 ? x : first;
+					last = x;
+				}
+				if (first >= 0) {
+					bbox_add(b, first, y);
+					bbox_add(b, last, y);
+				}
+			}
 		}
 }
 
