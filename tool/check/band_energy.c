@@ -127,6 +127,36 @@ struct level_geom {
 };
 
 /*
+ * Each tile column's sum of squares of the 2-D residual and count over
+ * row g's counted texels, into acc[2 k] and acc[2 k + 1].  A tile's sums
+ * add its texels in order from 0.0, as a loop per tile did; the tiles are
+ * only taken side by side (texel i of every tile, then i + 1), so their
+ * sums do not wait on one another: the same bits.  The last tile may be
+ * short (the map's width not a multiple of the tile): its texels past the
+ * edge add nothing, as they were never added.
+ */
+static void tile_sums(const struct level_geom *lg, const float *g, const float *low, const uint8_t *m,
+		      double *acc)
+{
+	int w = lg->w, tile = lg->tile, ntx = lg->ntx, i, k;
+
+	for (k = 0; k < ntx; k++)
+		acc[2 * k] = acc[2 * k + 1] = 0.0;
+	for (i = 0; i < tile; i++)
+		for (k = 0; k < ntx; k++) {
+			int x = k * tile + i;
+			float on, r;
+
+			if (x >= w)
+				continue;
+			on = m ? (float)m[x] : 1.0f;
+			r = g[x] - low[x];
+			acc[2 * k] += (double)(on * r * r);
+			acc[2 * k + 1] += on;
+		}
+}
+
+/*
  * The residuals of row y (g minus its 2-D, horizontal and vertical
  * low-passes) over the counted texels (m: 0/1 bytes, NULL = all) into its
  * row sums; for even y, every other texel of low into next and the four
@@ -137,7 +167,7 @@ static void residuals_and_decimate(const struct level_geom *lg, int y, const flo
 				   const uint8_t *m, const uint8_t *m1, double *rows, float *next,
 				   uint8_t *mnext)
 {
-	int w = lg->w, nw = w / 2, x, k;
+	int w = lg->w, nw = w / 2, x;
 	double s = 0.0, su = 0.0, sv = 0.0, c = 0.0, *acc = rows + (size_t)y * lg->stride;
 
 	#pragma omp simd reduction(+:s, su, sv, c)
@@ -154,19 +184,8 @@ static void residuals_and_decimate(const struct level_geom *lg, int y, const flo
 	acc[1] = c;
 	acc[2] = su;
 	acc[3] = sv;
-	for (k = 0; k < lg->ntx && lg->tile > 0; k++) {
-		int x0 = k * lg->tile, x1 = x0 + lg->tile < w ? x0 + lg->tile : w;
-		double ts = 0.0, tc = 0.0;
-
-		for (x = x0; x < x1; x++) {
-			float on = m ? (float)m[x] : 1.0f, r = g[x] - low[x];
-
-			ts += (double)(on * r * r);
-			tc += on;
-		}
-		acc[ROW_SLOTS + 2 * k] = ts;
-		acc[ROW_SLOTS + 2 * k + 1] = tc;
-	}
+	if (lg->tile > 0 && lg->ntx > 0)
+		tile_sums(lg, g, low, m, acc + ROW_SLOTS);
 	if (y % 2 || y / 2 >= lg->h / 2)
 		return;
 	for (x = 0; x < nw; x++)
@@ -267,11 +286,17 @@ static void counted_row(const uint8_t *mask, int w, int h, int y, uint8_t *out)
 	const uint8_t *c = mask + (size_t)(y + 1 < h ? y + 1 : y) * (size_t)w;
 	int x;
 
-	for (x = 0; x < w; x++) {
+	/* the borders clamp; inside, the same test without branches, in SIMD lanes */
+	for (x = 0; x < w; x += w - 1 > 0 ? w - 1 : 1) {
 		int l = x > 0 ? x - 1 : 0, r = x + 1 < w ? x + 1 : x;
 
 		out[x] = (uint8_t)(a[l] && a[x] && a[r] && b[l] && b[x] && b[r] && c[l] && c[x] && c[r]);
 	}
+	#pragma omp simd
+	for (x = 1; x < w - 1; x++)
+		out[x] = (uint8_t)((a[x - 1] != 0) & (a[x] != 0) & (a[x + 1] != 0) & (b[x - 1] != 0) &
+				   (b[x] != 0) & (b[x + 1] != 0) & (c[x - 1] != 0) & (c[x] != 0) &
+				   (c[x + 1] != 0));
 }
 
 /*
