@@ -732,7 +732,7 @@ static void tile_kernels(double f0, int tile, size_t stride, float *k)
 }
 
 /*
- * One tile line of 'tile' values through the kernels of nf candidates (k:
+ * One tile line of 'tile' values (v[i * stride]) through the kernels of nf candidates (k:
  * candidate c's, tile_kernels' layout with stride 2 * TILE_KERNELS, at k +
  * c * 2 * TILE_KERNELS * tile): adds, per candidate c, Y(f0)^2 + 2 Y(f0 +
  * 1) Y(f0 - 1) (bins) to acc[c][0..1] (re, im) and its magnitude to
@@ -744,7 +744,7 @@ static void tile_kernels(double f0, int tile, size_t stride, float *k)
  * so they no longer wait on one another: the same operations on the same
  * values, the same bits.
  */
-static void tile_lines(const float *v, const float *k, int tile, int nf,
+static void tile_lines(const float *v, int stride, const float *k, int tile, int nf,
 		       double acc[][TILE_ACC])
 {
 	double s[RESAMPLING_MAX_CANDIDATES * 2 * TILE_KERNELS];
@@ -756,7 +756,7 @@ static void tile_lines(const float *v, const float *k, int tile, int nf,
 
 		for (i = 0; i < tile; i++) {
 			const float *ki = kc + 2 * TILE_KERNELS * (size_t)i;
-			float vi = v[i];
+			float vi = v[(size_t)i * (size_t)stride];
 
 			#pragma GCC unroll 10
 			for (j = 0; j < 2 * TILE_KERNELS; j++)
@@ -784,11 +784,12 @@ static void tile_lines(const float *v, const float *k, int tile, int nf,
 
 /*
  * The tile at (x0, y0) of 'span' lines of 'tile' texels along axis a (0:
- * lines along u, one per row): line j into block + j * tile, the same
- * values plane_src_at gives; ok[j] 0 when the mask leaves out any of its
- * texels (the line says nothing).  Read row by row, each row's texels in
- * order: a column read alone steps by the map's width, whose 4 KiB
- * multiples all fall in one set of the L1 cache.
+ * lines along u, one per row), texel by texel: texel i of line j at
+ * block[i * span + j], the same values plane_src_at gives; ok[j] 0 when
+ * the mask leaves out any of the line's texels (the line says nothing).
+ * Read row by row, each row's texels in order: a column read alone steps
+ * by the map's width, whose 4 KiB multiples all fall in one set of the L1
+ * cache.
  */
 static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, int y0, int a, int tile,
 			int span, float *block, uint8_t *ok)
@@ -800,9 +801,10 @@ static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, 
 	for (r = 0; r < rows; r++) {
 		size_t o = (size_t)(y0 + r) * w + (size_t)x0;
 		const uint8_t *m = mask ? mask + o : NULL;
-		float *dst = a ? block + r : block + (size_t)r * (size_t)tile;
+		/* a: row r is texel r of every line; else it is line r */
+		float *dst = a ? block + (size_t)r * (size_t)span : block + r;
+		size_t step = a ? 1 : (size_t)span;
 
-		/* a: row r holds texel r of every line; else it is line r */
 		if (m && a) {
 			#pragma omp simd
 			for (i = 0; i < n; i++)
@@ -810,55 +812,64 @@ static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, 
 		} else if (m) {
 			ok[r] = !memchr(m, 0, (size_t)n);
 		}
-		if (p->plane && !a)
+		if (p->plane && a)
 			memcpy(dst, p->plane + o, (size_t)n * sizeof(float));
 		else if (p->plane)
 			for (i = 0; i < n; i++)
-				dst[(size_t)i * (size_t)tile] = p->plane[o + (size_t)i];
+				dst[(size_t)i * step] = p->plane[o + (size_t)i];
 		else
 			for (i = 0; i < n; i++)
-				dst[(size_t)i * (size_t)(a ? tile : 1)] = plane_slope(p->xyz + 3 * (o + (size_t)i), p->comp);
+				dst[(size_t)i * step] = plane_slope(p->xyz + 3 * (o + (size_t)i), p->comp);
 	}
 }
 
 /*
- * Up to TILE_GROUP gathered lines of a tile (lines + g * tile, those with
- * ok[g]), in line order, through tile_lines: each line less its mean (the
- * window's leakage of the level, alike in every line, is coherent at any
- * frequency: a tile of flat paint confirmed every candidate); a flat line
- * says nothing.  How many lines counted.  Each line's sum adds its texels
- * in order from 0.0 and its lines reach acc in order, as one line at a
- * time did: the lines' sums are only interleaved, so they no longer wait
- * on one another.
+ * Up to TILE_GROUP gathered lines of a tile (line g's texel i at lines[i *
+ * span + g], those with ok[g]), in line order, through tile_lines: each
+ * line less its mean (the window's leakage of the level, alike in every
+ * line, is coherent at any frequency: a tile of flat paint confirmed every
+ * candidate); a flat line says nothing.  How many lines counted.  Each
+ * line's sum adds its texels in order from 0.0 and its lines reach acc in
+ * order, as one line at a time did: the lines' sums are only taken side by
+ * side, one per SIMD lane, so they no longer wait on one another.
  */
-static int tile_group(float *lines, const uint8_t *ok, int ng, const float *k, int tile, int nf,
+static int tile_group(float *lines, int span, const uint8_t *ok, int ng, const float *k, int tile, int nf,
 		      double acc[][TILE_ACC])
 {
 	double sum[TILE_GROUP];
-	float lo[TILE_GROUP], hi[TILE_GROUP];
+	float lo[TILE_GROUP], hi[TILE_GROUP], mean[TILE_GROUP];
 	int g, ii, counted = 0;
 
 	for (g = 0; g < ng; g++) {
 		sum[g] = 0.0;
-		lo[g] = hi[g] = lines[(size_t)g * (size_t)tile];
+		lo[g] = hi[g] = lines[g];
 	}
-	for (ii = 0; ii < tile; ii++)
+	for (ii = 0; ii < tile; ii++) {
+		const float *row = lines + (size_t)ii * (size_t)span;
+
+		#pragma omp simd
 		for (g = 0; g < ng; g++) {
-			float v = lines[(size_t)g * (size_t)tile + (size_t)ii];
+			float v = row[g];
 
 			sum[g] += v;
 			lo[g] = v < lo[g] ? v : lo[g];
 			hi[g] = v > hi[g] ? v : hi[g];
 		}
-	for (g = 0; g < ng; g++) {
-		float mean = (float)(sum[g] / tile), *line = lines + (size_t)g * (size_t)tile;
+	}
+	for (g = 0; g < ng; g++)
+		mean[g] = (float)(sum[g] / tile);
+	for (ii = 0; ii < tile; ii++) {
+		float *row = lines + (size_t)ii * (size_t)span;
 
+		#pragma omp simd
+		for (g = 0; g < ng; g++)
+			row[g] -= mean[g];
+	}
+	for (g = 0; g < ng; g++) {
 		if (!ok[g] || lo[g] == hi[g])
 			continue;
 		counted++;
-		for (ii = 0; ii < tile; ii++)
-			line[ii] -= mean;
-		tile_lines(line, k, tile, nf, acc);
+		tile_lines(lines + g, span, k, tile, nf, acc);
 	}
 	return counted;
 }
@@ -923,7 +934,7 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 			continue;	/* partial tiles at the edges: too short a window */
 		tile_gather(plane0, mask, x0, y0, a, tile, span, block, ok);
 		for (j = 0; j < span; j++) {
-			const float *line = block + (size_t)j * (size_t)tile;
+			const float *line = block + j;
 			int ii;
 
 			ok[j] &= !keep || keep[(a ? x0 : y0) + j];
@@ -932,12 +943,12 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 			lines++;
 			for (ii = 1; ii < tile; ii++) {
 				pairs += 1.0;
-				same += line[ii] == line[ii - 1];
+				same += line[(size_t)ii * (size_t)span] == line[(size_t)(ii - 1) * (size_t)span];
 			}
 		}
 		for (j0 = 0; j0 < span && !axis->nearest; j0 += TILE_GROUP)
-			lines += tile_group(block + (size_t)j0 * (size_t)tile, ok + j0,
-					    span - j0 < TILE_GROUP ? span - j0 : TILE_GROUP, k, tile, nf, acc);
+			lines += tile_group(block + j0, span, ok + j0, span - j0 < TILE_GROUP ? span - j0 : TILE_GROUP,
+					    k, tile, nf, acc);
 		if (lines < TILE_MIN_LINES)
 			continue;
 		if (axis->nearest) {
