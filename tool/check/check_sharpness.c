@@ -45,9 +45,10 @@ static void axis_text(const struct check_measurements *m, int axis, char *out, s
 /*
  * Marks the counted texels of every tile below the limit; their bounding
  * box into b.  As check_heat per texel, in the same order (a heat cell's
- * float sum takes its additions in the order it always did), with the
- * rows' pointers taken once; a row's first and last counted texels give
- * the box what all of them would.
+ * float sum takes its additions in the order it always did: a run of
+ * texels in one cell adds in a register and stores once, the same float
+ * additions), with the rows' pointers taken once; a row's first and last
+ * counted texels give the box what all of them would.
  */
 static void heat_soft_tiles(struct map_state *s, const struct sharpness_tiles *t, double limit,
 			    struct bbox *b)
@@ -68,6 +69,7 @@ static void heat_soft_tiles(struct map_state *s, const struct sharpness_tiles *t
 				const uint8_t *m = s->mask ? s->mask + row : NULL;
 				uint8_t *fl = s->heat && s->flagged ? s->flagged + row : NULL;
 				float *heat = s->heat ? s->heat + (size_t)s->thumb_y[y] * (size_t)s->tw : NULL;
+				float *cell = NULL, sum = 0.0f;
 				int first = -1, last = -1;
 
 				for (x = x0; x < x1; x++) {
@@ -75,11 +77,18 @@ static void heat_soft_tiles(struct map_state *s, const struct sharpness_tiles *t
 						continue;
 					if (fl)
 						fl[x] = 1;
-					if (heat)
-						heat[s->thumb_x[x]] += 1.0f;
+					if (heat && heat + s->thumb_x[x] != cell) {
+						if (cell)
+							*cell = sum;
+						cell = heat + s->thumb_x[x];
+						sum = *cell;
+					}
+					sum += 1.0f;
 					first = first < 0 ? x : first;
 					last = x;
 				}
+				if (cell)
+					*cell = sum;
 				if (first >= 0) {
 					bbox_add(b, first, y);
 					bbox_add(b, last, y);
