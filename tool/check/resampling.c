@@ -786,18 +786,20 @@ static void tile_lines(const float *v, int stride, const float *k, int tile, int
  * The tile at (x0, y0) of 'span' lines of 'tile' texels along axis a (0:
  * lines along u, one per row), texel by texel: texel i of line j at
  * block[i * span + j], the same values plane_src_at gives; ok[j] 0 when
- * the mask leaves out any of the line's texels (the line says nothing).
+ * keep (may be NULL) leaves out the line or the mask any of its texels
+ * (the line says nothing).
  * Read row by row, each row's texels in order: a column read alone steps
  * by the map's width, whose 4 KiB multiples all fall in one set of the L1
  * cache.
  */
-static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, int y0, int a, int tile,
-			int span, float *block, uint8_t *ok)
+static void tile_gather(const struct plane_src *p, const uint8_t *mask, const uint8_t *keep, int x0, int y0,
+			int a, int tile, int span, float *block, uint8_t *ok)
 {
 	size_t w = (size_t)p->w;
 	int rows = a ? tile : span, n = a ? span : tile, r, i;
 
-	memset(ok, 1, (size_t)span);
+	for (i = 0; i < span; i++)
+		ok[i] = !keep || keep[(a ? x0 : y0) + i];
 	for (r = 0; r < rows; r++) {
 		size_t o = (size_t)(y0 + r) * w + (size_t)x0;
 		const uint8_t *m = mask ? mask + o : NULL;
@@ -805,6 +807,12 @@ static void tile_gather(const struct plane_src *p, const uint8_t *mask, int x0, 
 		float *dst = a ? block + (size_t)r * (size_t)span : block + r;
 		size_t step = a ? 1 : (size_t)span;
 
+		if (!a && !ok[r]) {
+			/* a line not kept says nothing: not read, its sums taken over zeros */
+			for (i = 0; i < n; i++)
+				dst[(size_t)i * step] = 0.0f;
+			continue;
+		}
 		if (m && a) {
 			#pragma omp simd
 			for (i = 0; i < n; i++)
@@ -932,12 +940,11 @@ static int tiles_run(const struct plane_src *plane0, const uint8_t *mask, const 
 		}
 		if (x1 - x0 < tw || y1 - y0 < th)
 			continue;	/* partial tiles at the edges: too short a window */
-		tile_gather(plane0, mask, x0, y0, a, tile, span, block, ok);
+		tile_gather(plane0, mask, keep, x0, y0, a, tile, span, block, ok);
 		for (j = 0; j < span; j++) {
 			const float *line = block + j;
 			int ii;
 
-			ok[j] &= !keep || keep[(a ? x0 : y0) + j];
 			if (!axis->nearest || !ok[j])
 				continue;
 			lines++;
