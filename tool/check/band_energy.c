@@ -31,6 +31,7 @@
  */
 #define HB_RADIUS 11
 #define HB_TAPS ((HB_RADIUS + 1) / 2 + 1)
+_Static_assert(HB_TAPS == 7, "halfband_column spells out the six tap pairs");
 
 static double sinc(double x)
 {
@@ -82,26 +83,34 @@ static void halfband_row(const float *row, int w, const float *taps, float *out)
 
 /*
  * Vertical half-band pass at row y of rows held at base + (r & rmask) * w:
- * a ring (rmask = RING_ROWS - 1) or a whole plane (rmask = -1).
+ * a ring (rmask = RING_ROWS - 1) or a whole plane (rmask = -1).  Each
+ * texel adds its taps' terms in float, centre first and then outwards,
+ * as a pass per tap over the row did; one pass keeps the sum in a
+ * register instead of storing and reading the row back per tap.
  */
 static void halfband_column(const float *base, int rmask, int w, int h, int y, const float *taps,
 			    float *low)
 {
-	const float *centre = base + (size_t)(y & rmask) * (size_t)w;
+	const float *c = base + (size_t)(y & rmask) * (size_t)w, *up[HB_TAPS], *down[HB_TAPS];
 	int x, i;
 
-	#pragma omp simd
-	for (x = 0; x < w; x++)
-		low[x] = taps[0] * centre[x];
 	for (i = 1; i < HB_TAPS; i++) {
 		int ru = plane_clampi(y - 2 * i + 1, 0, h - 1), rd = plane_clampi(y + 2 * i - 1, 0, h - 1);
-		const float *up = base + (size_t)(ru & rmask) * (size_t)w;
-		const float *down = base + (size_t)(rd & rmask) * (size_t)w;
-		float tap = taps[i];
 
-		#pragma omp simd
-		for (x = 0; x < w; x++)
-			low[x] += tap * (up[x] + down[x]);
+		up[i] = base + (size_t)(ru & rmask) * (size_t)w;
+		down[i] = base + (size_t)(rd & rmask) * (size_t)w;
+	}
+	#pragma omp simd
+	for (x = 0; x < w; x++) {
+		float v = taps[0] * c[x];
+
+		v += taps[1] * (up[1][x] + down[1][x]);
+		v += taps[2] * (up[2][x] + down[2][x]);
+		v += taps[3] * (up[3][x] + down[3][x]);
+		v += taps[4] * (up[4][x] + down[4][x]);
+		v += taps[5] * (up[5][x] + down[5][x]);
+		v += taps[6] * (up[6][x] + down[6][x]);
+		low[x] = v;
 	}
 }
 
