@@ -100,17 +100,26 @@ static void halfband_column(const float *base, int rmask, int w, int h, int y, c
 		up[i] = base + (size_t)(ru & rmask) * (size_t)w;
 		down[i] = base + (size_t)(rd & rmask) * (size_t)w;
 	}
-	#pragma omp simd
-	for (x = 0; x < w; x++) {
-		float v = taps[0] * c[x];
+	{
+		/* the taps and rows in locals: a store to low may alias them, and would reload them per texel */
+		const float t0 = taps[0], t1 = taps[1], t2 = taps[2], t3 = taps[3], t4 = taps[4];
+		const float t5 = taps[5], t6 = taps[6];
+		const float *u1 = up[1], *u2 = up[2], *u3 = up[3], *u4 = up[4], *u5 = up[5], *u6 = up[6];
+		const float *d1 = down[1], *d2 = down[2], *d3 = down[3], *d4 = down[4], *d5 = down[5];
+		const float *d6 = down[6];
 
-		v += taps[1] * (up[1][x] + down[1][x]);
-		v += taps[2] * (up[2][x] + down[2][x]);
-		v += taps[3] * (up[3][x] + down[3][x]);
-		v += taps[4] * (up[4][x] + down[4][x]);
-		v += taps[5] * (up[5][x] + down[5][x]);
-		v += taps[6] * (up[6][x] + down[6][x]);
-		low[x] = v;
+		#pragma omp simd
+		for (x = 0; x < w; x++) {
+			float v = t0 * c[x];
+
+			v += t1 * (u1[x] + d1[x]);
+			v += t2 * (u2[x] + d2[x]);
+			v += t3 * (u3[x] + d3[x]);
+			v += t4 * (u4[x] + d4[x]);
+			v += t5 * (u5[x] + d5[x]);
+			v += t6 * (u6[x] + d6[x]);
+			low[x] = v;
+		}
 	}
 }
 
