@@ -73,12 +73,17 @@ static void halfband_row(const float *row, int w, const float *taps, float *out)
 					  row[plane_clampi(x + 2 * i - 1, 0, w - 1)]);
 		out[x] = sum;
 	}
-	#pragma omp simd
-	for (x = lo; x < hi; x++)
-		out[x] = taps[0] * row[x] + taps[1] * (row[x - 1] + row[x + 1]) +
-			 taps[2] * (row[x - 3] + row[x + 3]) + taps[3] * (row[x - 5] + row[x + 5]) +
-			 taps[4] * (row[x - 7] + row[x + 7]) + taps[5] * (row[x - 9] + row[x + 9]) +
-			 taps[6] * (row[x - 11] + row[x + 11]);
+	{
+		/* the taps in locals: a store to out may alias them, and would reload them per texel */
+		const float t0 = taps[0], t1 = taps[1], t2 = taps[2], t3 = taps[3], t4 = taps[4];
+		const float t5 = taps[5], t6 = taps[6];
+
+		#pragma omp simd
+		for (x = lo; x < hi; x++)
+			out[x] = t0 * row[x] + t1 * (row[x - 1] + row[x + 1]) + t2 * (row[x - 3] + row[x + 3]) +
+				 t3 * (row[x - 5] + row[x + 5]) + t4 * (row[x - 7] + row[x + 7]) +
+				 t5 * (row[x - 9] + row[x + 9]) + t6 * (row[x - 11] + row[x + 11]);
+	}
 }
 
 /*
