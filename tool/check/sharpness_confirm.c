@@ -223,8 +223,11 @@ static int tiles_across(int n, int span, int whole)
 #define SCAN_SPREAD 64
 #define SCAN_KEEP RESAMPLING_MAX_CANDIDATES	/* one pass over all tiles */
 
-/* judged[i] and yes[i]: how many tiles can tell, and show, probe candidate i */
-static void scan_count(const signed char *shows, int nt, int ncand, int *judged, int *yes)
+/*
+ * judged[i] and yes[i]: how many of the nt tiles can tell, and show,
+ * candidate i (shows laid out as resampling_tiles_candidates fills it).
+ */
+static void tile_counts(const signed char *shows, int nt, int ncand, int *judged, int *yes)
 {
 	int i, t;
 
@@ -264,7 +267,7 @@ static int scan_spread(const struct plane_src *plane0, const uint8_t *mask, int 
 			free(shows);
 			return -1;
 		}
-		scan_count(shows, nx * ny, probe.ncand, judged, yes);
+		tile_counts(shows, nx * ny, probe.ncand, judged, yes);
 		for (i = 0; i < probe.ncand; i++) {
 			double s = judged[i] > 0 ? (double)yes[i] / judged[i] : 0.0;
 
@@ -337,7 +340,7 @@ static int scan_for_source(const struct plane_src *plane0, const uint8_t *mask,
 			free(shows);
 			return -1;
 		}
-		scan_count(shows, nt, probe.ncand, judged, yes);
+		tile_counts(shows, nt, probe.ncand, judged, yes);
 		for (i = 0; i < probe.ncand; i++)
 			if (judged[i] >= SCAN_MIN_TILES / 2 &&
 			    (best < 0 || (double)yes[i] * best_judged > (double)best_yes * judged[i])) {
@@ -417,7 +420,7 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	int nx = tiles_across(plane0->w, tw, a && whole), ny = tiles_across(plane0->h, th, !a && whole);
 	signed char *shows;
 	float *phase;
-	int t, i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
+	int i, judged[RESAMPLING_MAX_CANDIDATES], yes[RESAMPLING_MAX_CANDIDATES];
 	int agree[RESAMPLING_MAX_CANDIDATES];
 	int n = a ? plane0->h : plane0->w;
 
@@ -438,16 +441,11 @@ static int confirm_locally(const struct plane_src *plane0, const uint8_t *mask,
 	}
 	if (shown && !keep)
 		shown_keep(shown, a, ax, nx, ny, shows);
-	for (i = 0; i < ax->ncand; i++) {
-		const signed char *s = shows + (size_t)i * (size_t)nx * (size_t)ny;
-
-		for (t = 0, judged[i] = 0, yes[i] = 0; t < nx * ny; t++) {
-			judged[i] += s[t] >= 0;
-			yes[i] += s[t] > 0;
-		}
-		agree[i] = resampling_in_phase(s, phase + (size_t)i * (size_t)nx * (size_t)ny, a, CONFIRM_TILE,
+	tile_counts(shows, nx * ny, ax->ncand, judged, yes);
+	for (i = 0; i < ax->ncand; i++)
+		agree[i] = resampling_in_phase(shows + (size_t)i * (size_t)nx * (size_t)ny,
+					       phase + (size_t)i * (size_t)nx * (size_t)ny, a, CONFIRM_TILE,
 					       nx, ny, n);
-	}
 	free(shows);
 	free(phase);
 	/* the first candidate that shows locally is the source (resampling_take) */

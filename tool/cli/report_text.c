@@ -7,6 +7,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "cli/reports.h"
 
@@ -84,31 +85,43 @@ static void put_measurements(FILE *f, const struct check_file *cf)
 }
 
 /*
- * The files whose not-measured findings read as file i's finding k does
- * (the same check and message); *first: whether (i, k) is the first of
- * them, in report order.
+ * The run's not-measured findings in report order, each with how many
+ * files have one that reads as it does (the same check and message) and
+ * whether it is the first of them.
  */
-static int alike_not_measured(const struct check_run *run, int i, int k, int *first)
+struct alike {
+	const struct finding *fd;
+	int files, first;
+};
+
+static struct alike *alike_not_measured(const struct check_run *run, int *count)
 {
-	const struct finding *fd = &run->files[i].findings[k];
-	int j, l, n = 0;
+	struct alike *a;
+	int i, k, n = 0, x, y;
 
-	*first = 1;
-	for (j = 0; j < run->nfiles; j++) {
-		const struct check_file *cf = &run->files[j];
-
-		for (l = 0; l < cf->nfindings; l++) {
-			const struct finding *o = &cf->findings[l];
-
-			if (!o->not_measured || strcmp(o->check, fd->check) || strcmp(o->message, fd->message))
-				continue;
-			n++;
-			if (j < i || (j == i && l < k))
-				*first = 0;
-			break;	/* one per file */
-		}
+	for (i = 0; i < run->nfiles; i++)
+		for (k = 0; k < run->files[i].nfindings; k++)
+			n += run->files[i].findings[k].not_measured != 0;
+	*count = n;
+	a = calloc(n ? (size_t)n : 1, sizeof(*a));
+	if (!a)
+		return NULL;
+	for (i = 0, n = 0; i < run->nfiles; i++)
+		for (k = 0; k < run->files[i].nfindings; k++)
+			if (run->files[i].findings[k].not_measured)
+				a[n++].fd = &run->files[i].findings[k];
+	/* a file has at most one finding per check and reason: each alike one is another file's */
+	for (x = 0; x < n; x++) {
+		a[x].files = 1;
+		a[x].first = 1;
+		for (y = 0; y < n; y++)
+			if (y != x && !strcmp(a[y].fd->check, a[x].fd->check) &&
+			    !strcmp(a[y].fd->message, a[x].fd->message)) {
+				a[x].files++;
+				a[x].first &= y > x;
+			}
 	}
-	return n;
+	return a;
 }
 
 /*
@@ -121,27 +134,29 @@ static int alike_not_measured(const struct check_run *run, int i, int k, int *fi
 int report_text_write(FILE *f, const struct check_run *run, int verbosity, struct error *err)
 {
 	enum severity least = verbosity <= 0 ? SEV_ERROR : verbosity == 1 ? SEV_WARNING : SEV_INFO;
-	int i, k, first;
+	struct alike *alike = NULL;
+	int i, k, nalike = 0, x = 0;
 
+	if (verbosity == 1 && !(alike = alike_not_measured(run, &nalike)))
+		return error_set(err, ERR_NOMEM, "out of memory writing the report");
 	for (i = 0; i < run->nfiles; i++) {
 		const struct check_file *cf = &run->files[i];
 
 		if (verbosity >= 2 && !cf->tool_error && cf->width > 0)
 			put_measurements(f, cf);
-		for (k = 0; k < cf->nfindings; k++)
-			if (cf->findings[k].severity >= least ||
-			    (verbosity == 1 && cf->findings[k].not_measured &&
-			     alike_not_measured(run, i, k, &first) == 1))
-				put_finding(f, cf, &cf->findings[k]);
-	}
-	for (i = 0; verbosity == 1 && i < run->nfiles; i++)
-		for (k = 0; k < run->files[i].nfindings; k++) {
-			const struct finding *fd = &run->files[i].findings[k];
-			int n;
+		for (k = 0; k < cf->nfindings; k++) {
+			const struct finding *fd = &cf->findings[k];
+			int alone = fd->not_measured && verbosity == 1 && alike[x++].files == 1;
 
-			if (fd->not_measured && (n = alike_not_measured(run, i, k, &first)) > 1 && first)
-				fprintf(f, "%d files: info: %s: %s (-v names them)\n", n, fd->check, fd->message);
+			if (fd->severity >= least || alone)
+				put_finding(f, cf, fd);
 		}
+	}
+	for (x = 0; x < nalike; x++)
+		if (alike[x].files > 1 && alike[x].first)
+			fprintf(f, "%d files: info: %s: %s (-v names them)\n", alike[x].files, alike[x].fd->check,
+				alike[x].fd->message);
+	free(alike);
 	if (verbosity >= 2)
 		for (i = 0; i < run->ncast; i++) {
 			const struct cast_row *r = &run->cast[i];
